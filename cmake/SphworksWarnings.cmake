@@ -1,0 +1,11 @@
+# Warnings and optimisation flags shared by every sphworks target (through sphworks_options).
+add_library(sphworks_options INTERFACE)
+add_library(sphworks::options ALIAS sphworks_options)
+target_compile_options(sphworks_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
+if(SPHWORKS_WERROR)
+  target_compile_options(sphworks_options INTERFACE -Werror)
+endif()
+if(SPHWORKS_NATIVE)
+  target_compile_options(sphworks_options INTERFACE $<$<CONFIG:Release>:-march=native>)
+endif()
+target_compile_options(sphworks_options INTERFACE $<$<CONFIG:Release>:-O3>)

@@ -1,0 +1,102 @@
+#include "sphworks/core/particle_set.hpp"
+
+#include "sphworks/core/error.hpp"
+
+#include <array>
+#include <string>
+
+namespace sphworks {
+
+std::string_view kind_name(Kind k) {
+  switch (k) {
+    case Kind::Fluid: return "fluid";
+    case Kind::Wall: return "wall";
+    case Kind::Fictitious: return "fictitious";
+  }
+  return "unknown";
+}
+
+namespace {
+constexpr std::array<FieldInfo, 12> kFields{{
+    {"id", FieldType::UInt64, 1, "", "unique particle id, 64-bit, never reused"},
+    {"kind", FieldType::UInt8, 1, "", "0 fluid, 1 wall, 2 fictitious"},
+    {"flags", FieldType::UInt8, 1, "", "bit 0 fill (edge wedge), bit 1 inflow buffer"},
+    {"body", FieldType::Int32, 1, "", "index of the solid body (walls), -1 for fluid"},
+    {"parent", FieldType::Int64, 1, "", "id of the parent wall particle (fictitious), else -1"},
+    {"position", FieldType::Float64, 3, "m", "position relative to the local origin"},
+    {"velocity", FieldType::Float64, 3, "m/s", "velocity"},
+    {"normal", FieldType::Float64, 3, "", "unit wall normal into the fluid (walls), else 0"},
+    {"density", FieldType::Float64, 1, "kg/m^3", "density"},
+    {"pressure", FieldType::Float64, 1, "Pa", "pressure"},
+    {"mass", FieldType::Float64, 1, "kg", "mass"},
+    {"volume", FieldType::Float64, 1, "m^3", "sampling volume"},
+}};
+
+template <class T>
+T neutral_value(const FieldInfo& info) {
+  if constexpr (std::is_same_v<T, std::int32_t> || std::is_same_v<T, std::int64_t>) {
+    return (info.name == "body" || info.name == "parent") ? T(-1) : T(0);
+  } else if constexpr (std::is_same_v<T, Vec3>) {
+    return Vec3::Zero();
+  } else {
+    return T{};
+  }
+}
+}  // namespace
+
+std::span<const FieldInfo> ParticleSet::fields() { return kFields; }
+
+void ParticleSet::set_owned(std::size_t n) {
+  if (n > size()) throw Error("ParticleSet::set_owned: more owned particles than stored");
+  owned_ = n;
+}
+
+void ParticleSet::resize(std::size_t n) {
+  for_each_field([n](const FieldInfo& info, auto& v) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    v.resize(n, neutral_value<T>(info));
+  });
+  owned_ = n;
+}
+
+void ParticleSet::reserve(std::size_t n) {
+  for_each_field([n](const FieldInfo&, auto& v) { v.reserve(n); });
+}
+
+void ParticleSet::append(const ParticleSet& other) {
+  other.check_consistent();
+  // Visit both sets' fields in lockstep: the registry order is the same for both.
+  std::size_t k = 0;
+  std::array<const void*, kFields.size()> src{};
+  other.for_each_field([&](const FieldInfo&, const auto& v) { src[k++] = &v; });
+  k = 0;
+  for_each_field([&](const FieldInfo&, auto& v) {
+    using V = std::decay_t<decltype(v)>;
+    const auto& o = *static_cast<const V*>(src[k++]);
+    v.insert(v.end(), o.begin(), o.end());
+  });
+  owned_ = size();
+}
+
+void ParticleSet::permute(std::span<const std::size_t> perm) {
+  for (std::size_t p : perm)
+    if (p >= size()) throw Error("ParticleSet::permute: index out of range");
+  for_each_field([&](const FieldInfo&, auto& v) {
+    std::decay_t<decltype(v)> out;
+    out.reserve(perm.size());
+    for (std::size_t p : perm) out.push_back(v[p]);
+    v.swap(out);
+  });
+  owned_ = size();
+}
+
+void ParticleSet::check_consistent() const {
+  const std::size_t n = id.size();
+  for_each_field([n](const FieldInfo& info, const auto& v) {
+    if (v.size() != n)
+      throw Error("ParticleSet: field '" + std::string(info.name) + "' has " +
+                  std::to_string(v.size()) + " entries, expected " + std::to_string(n));
+  });
+}
+
+}  // namespace sphworks

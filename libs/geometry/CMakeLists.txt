@@ -1,0 +1,20 @@
+# sphworks::geometry — mesh import (assimp; gmsh for CAD), DEM import (GDAL), primitives and
+# transforms, CGAL repair, inside tests, lattice sampling. CGAL headers are slow to compile:
+# they stay in few translation units.
+add_library(sphworks_geometry)
+add_library(sphworks::geometry ALIAS sphworks_geometry)
+target_include_directories(sphworks_geometry PUBLIC include)
+target_link_libraries(sphworks_geometry
+  PUBLIC sphworks::core sphworks::io
+  PRIVATE sphworks::options assimp::assimp sphworks_gmsh GDAL::GDAL CGAL::CGAL OpenMP::OpenMP_CXX)
+
+target_sources(sphworks_geometry PRIVATE src/lattice.cpp)
+
+# --- import: meshes, CAD, DEMs, primitives, transforms ---
+# (sources added here)
+
+# --- CGAL: repair, inside tests, distances, lattice fill ---
+# (sources added here)
+
+# --- the sph-mesh2particles stage (case -> fluid set + surface set) ---
+# (sources added here)

@@ -1,0 +1,16 @@
+# sphworks::io — HDF5 particle-set and surface-set files, VTK XML writers, CSV, case files.
+# VTK headers are slow to compile: they stay in src/vtk_writer.cpp only.
+add_library(sphworks_io)
+add_library(sphworks::io ALIAS sphworks_io)
+target_include_directories(sphworks_io PUBLIC include)
+target_link_libraries(sphworks_io
+  PUBLIC sphworks::core
+  PRIVATE sphworks::options sphworks_hdf5 tomlplusplus::tomlplusplus ${VTK_LIBRARIES})
+
+target_sources(sphworks_io PRIVATE src/atomic_file.cpp)
+
+# --- particle and surface files, VTK writers ---
+# (sources added here)
+
+# --- case files and the parameter table ---
+# (sources added here)

@@ -1,0 +1,1 @@
+# Benchmarks (label bench): run with ctest -L bench, see docs/performance.md.

@@ -1,0 +1,77 @@
+#pragma once
+// Helpers shared by the tests: a scratch directory per test, running an executable and
+// capturing its output and exit code.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace sphworks::test {
+
+/// A fresh directory under the build tree, named after the running test, removed first.
+inline std::filesystem::path scratch_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(info->test_suite_name()) + "." + info->name();
+  for (char& c : name)
+    if (c == '/') c = '_';
+  const auto dir = std::filesystem::path(SPHWORKS_BINARY_DIR) / "test-scratch" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+inline std::filesystem::path source_dir() { return SPHWORKS_SOURCE_DIR; }
+inline std::filesystem::path binary_dir() { return SPHWORKS_BINARY_DIR; }
+
+/// Path of one of the project's executables in the build tree.
+inline std::filesystem::path app(const std::string& name) {
+  return binary_dir() / "apps" / name / name;
+}
+
+struct RunResult {
+  int exit_code = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+/// Runs a shell command line, capturing stdout and stderr together.
+inline RunResult run(const std::string& command) {
+  RunResult r;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+inline std::string quote(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+inline void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream f(p, std::ios::binary);
+  f << text;
+}
+
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+/// Counts the lines of `text` (a one-line error message has exactly one).
+inline int count_lines(const std::string& text) {
+  int n = 0;
+  for (char c : text) n += (c == '\n');
+  if (!text.empty() && text.back() != '\n') ++n;
+  return n;
+}
+
+}  // namespace sphworks::test

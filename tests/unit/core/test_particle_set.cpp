@@ -1,0 +1,81 @@
+#include "sphworks/core/particle_set.hpp"
+#include "sphworks/core/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+using sphworks::Kind;
+using sphworks::ParticleSet;
+using sphworks::Vec3;
+
+namespace {
+ParticleSet make(std::size_t n, std::uint64_t first_id) {
+  ParticleSet p;
+  p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.id[i] = first_id + i;
+    p.position[i] = Vec3(double(i), 2.0 * i, -1.0 * i);
+    p.mass[i] = 0.5 + i;
+    p.kind[i] = i % 2 ? Kind::Wall : Kind::Fluid;
+  }
+  return p;
+}
+}  // namespace
+
+TEST(ParticleSet, ResizeGivesNeutralValues) {
+  ParticleSet p;
+  p.resize(3);
+  EXPECT_EQ(p.size(), 3u);
+  EXPECT_EQ(p.owned(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(p.parent[i], -1);
+    EXPECT_EQ(p.body[i], -1);
+    EXPECT_EQ(p.kind[i], Kind::Fluid);
+    EXPECT_EQ(p.position[i], Vec3::Zero());
+  }
+  p.check_consistent();
+}
+
+TEST(ParticleSet, RegistryNamesAreUniqueAndCoverEveryField) {
+  std::set<std::string> names;
+  ParticleSet p;
+  int visited = 0;
+  p.for_each_field([&](const sphworks::FieldInfo& f, auto&) {
+    names.insert(std::string(f.name));
+    ++visited;
+  });
+  EXPECT_EQ(visited, static_cast<int>(ParticleSet::fields().size()));
+  EXPECT_EQ(names.size(), ParticleSet::fields().size());
+  EXPECT_TRUE(names.count("position") && names.count("parent") && names.count("id"));
+}
+
+TEST(ParticleSet, AppendKeepsAllFields) {
+  ParticleSet a = make(3, 0), b = make(2, 10);
+  a.append(b);
+  ASSERT_EQ(a.size(), 5u);
+  EXPECT_EQ(a.id[3], 10u);
+  EXPECT_EQ(a.position[4], Vec3(1, 2, -1));
+  EXPECT_DOUBLE_EQ(a.mass[4], 1.5);
+  a.check_consistent();
+}
+
+TEST(ParticleSet, PermuteReordersAndSubsets) {
+  ParticleSet p = make(4, 100);
+  const std::size_t perm[] = {3, 1};
+  p.permute(perm);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p.id[0], 103u);
+  EXPECT_EQ(p.id[1], 101u);
+  EXPECT_EQ(p.kind[0], Kind::Wall);
+  EXPECT_DOUBLE_EQ(p.mass[0], 3.5);
+  const std::size_t bad[] = {7};
+  EXPECT_THROW(p.permute(bad), sphworks::Error);
+}
+
+TEST(ParticleSet, InconsistentLengthsAreCaught) {
+  ParticleSet p = make(2, 0);
+  p.mass.pop_back();
+  EXPECT_THROW(p.check_consistent(), sphworks::Error);
+}
