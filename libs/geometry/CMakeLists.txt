@@ -11,10 +11,12 @@ target_link_libraries(sphworks_geometry
 target_sources(sphworks_geometry PRIVATE src/lattice.cpp)
 
 # --- import: meshes, CAD, DEMs, primitives, transforms ---
-# (sources added here)
+target_sources(sphworks_geometry PRIVATE
+  src/mesh_import.cpp src/mesh_import_assimp.cpp src/cad_import_gmsh.cpp
+  src/dem_import_gdal.cpp src/primitives.cpp src/transform.cpp)
 
 # --- CGAL: repair, inside tests, distances, lattice fill ---
-# (sources added here)
+target_sources(sphworks_geometry PRIVATE src/mesh_repair.cpp src/solid.cpp src/fill.cpp)
 
 # --- the sph-mesh2particles stage (case -> fluid set + surface set) ---
-# (sources added here)
+target_sources(sphworks_geometry PRIVATE src/mesh2particles.cpp)

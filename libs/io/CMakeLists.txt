@@ -10,7 +10,8 @@ target_link_libraries(sphworks_io
 target_sources(sphworks_io PRIVATE src/atomic_file.cpp)
 
 # --- particle and surface files, VTK writers ---
-# (sources added here)
+target_sources(sphworks_io PRIVATE src/hdf5_util.cpp src/particle_file.cpp src/surface_file.cpp
+  src/vtk_writer.cpp)
 
 # --- case files and the parameter table ---
-# (sources added here)
+target_sources(sphworks_io PRIVATE src/parameters.cpp src/case_parameters.cpp src/case_file.cpp)

@@ -1,1 +1,5 @@
-# End-to-end tests of the executables.
+# End-to-end tests of the executables: run as a user runs them, exit codes, messages and files.
+sphworks_test(test_app_mesh2particles SOURCES test_mesh2particles.cpp
+              LIBS sphworks::io sphworks::geometry sphworks_geometry_test_files
+              LABELS apps TIMEOUT 300)
+add_dependencies(test_app_mesh2particles sph-mesh2particles)

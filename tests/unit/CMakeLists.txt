@@ -3,9 +3,25 @@ sphworks_test(test_core SOURCES core/test_particle_set.cpp core/test_error.cpp
               LIBS sphworks::core)
 
 # --- io: particle and surface files, VTK writers ---
+sphworks_test(test_io_files
+  SOURCES io/test_particle_file.cpp io/test_surface_file.cpp io/test_vtk_writer.cpp
+  LIBS sphworks::io sphworks_hdf5 ${VTK_LIBRARIES})
 
 # --- io: case files ---
+sphworks_test(test_case_file SOURCES io/test_case_file.cpp LIBS sphworks::io)
 
 # --- geometry: import ---
+# Writers of geometry files (STL, OBJ, PLY, STEP via gmsh, ESRI grid, GeoTIFF via GDAL), shared
+# by every test that needs input geometry.
+add_library(sphworks_geometry_test_files STATIC geometry/test_files.cpp)
+target_include_directories(sphworks_geometry_test_files PUBLIC geometry)
+target_link_libraries(sphworks_geometry_test_files PUBLIC GDAL::GDAL sphworks_gmsh sphworks::core
+                      PRIVATE sphworks::options)
+sphworks_test(test_geometry_import
+  SOURCES geometry/test_mesh_import.cpp geometry/test_dem_import.cpp geometry/test_primitives.cpp
+  LIBS sphworks::geometry sphworks_geometry_test_files GDAL::GDAL sphworks_gmsh)
 
 # --- geometry: CGAL, lattice fill ---
+sphworks_test(test_geometry_fill
+  SOURCES geometry/test_mesh_repair.cpp geometry/test_fill.cpp
+  LIBS sphworks::geometry sphworks_geometry_test_files)

@@ -1,5 +1,7 @@
 #include "sphworks/core/triangle_mesh.hpp"
 
+#include <Eigen/Geometry>
+
 namespace sphworks {
 
 void TriangleMesh::append(const TriangleMesh& other) {

@@ -16,7 +16,12 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
     throw InputError(input_message(target_.string(), "", "cannot create directory '" +
                                    dir.string() + "': " + ec.message(),
                                    "choose a writable output location"));
-  temp_ = dir / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  // Built by appending: GCC 12 warns falsely (-Wrestrict) on a chain of string operator+.
+  std::string name = ".";
+  name += target_.filename().string();
+  name += ".tmp-";
+  name += std::to_string(::getpid());
+  temp_ = dir / name;
 }
 
 AtomicFile::~AtomicFile() {

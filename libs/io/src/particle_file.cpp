@@ -1,0 +1,169 @@
+// The particle-set HDF5 file; layout in docs/file-format.md. One dataset per field of the
+// ParticleSet registry at the root, file-level metadata as root attributes.
+#include "sphworks/io/particle_file.hpp"
+
+#include "hdf5_util.hpp"
+#include "sphworks/core/error.hpp"
+#include "sphworks/io/atomic_file.hpp"
+
+#include <string>
+#include <type_traits>
+
+namespace sphworks::io {
+
+namespace {
+
+constexpr const char* kFormat = "sphworks-particles";
+
+// Vec3 fields go to HDF5 and VTK as N×3 doubles: that needs Eigen's unpadded layout.
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
+static_assert(sizeof(Kind) == 1, "Kind is stored as uint8");
+
+/// The FieldType and component count that the C++ element type T of a field implies; the
+/// registry must agree with the storage or the raw buffer handed to HDF5 would be misread.
+template <class T>
+constexpr FieldType storage_type() {
+  if constexpr (std::is_same_v<T, std::uint64_t>) return FieldType::UInt64;
+  else if constexpr (std::is_same_v<T, std::int64_t>) return FieldType::Int64;
+  else if constexpr (std::is_same_v<T, std::int32_t>) return FieldType::Int32;
+  else if constexpr (std::is_same_v<T, std::uint8_t> || std::is_same_v<T, Kind>) return FieldType::UInt8;
+  else {
+    static_assert(std::is_same_v<T, double> || std::is_same_v<T, Vec3>, "unsupported field type");
+    return FieldType::Float64;
+  }
+}
+
+template <class T>
+void check_registry(const FieldInfo& info) {
+  constexpr int comps = std::is_same_v<T, Vec3> ? 3 : 1;
+  if (info.type != storage_type<T>() || info.components != comps)
+    throw Error("particle file: field '" + std::string(info.name) +
+                "' is declared with a type that differs from its storage");
+}
+
+/// "sph-wall 0.1.0 (abc)" -> "sph-wall": the program to rerun when a file is incomplete.
+std::string producer(const std::string& creator) {
+  const auto end = creator.find(' ');
+  const std::string prog = creator.substr(0, end);
+  return prog.empty() ? std::string("sph-mesh2particles") : prog;
+}
+
+}  // namespace
+
+void write_particle_file(const std::filesystem::path& path, const ParticleSet& p,
+                         const ParticleMetadata& meta, int compression) {
+  const std::string name = path.string();
+  if (compression < 0 || compression > 9)
+    throw Error(name + ": HDF5 compression level " + std::to_string(compression) +
+                " out of range 0..9");
+  // Before anything touches the disk: a torn set would write a file that no reader accepts.
+  p.check_consistent();
+  const std::size_t n = p.owned();
+
+  AtomicFile out(path);
+  {
+    h5::ErrorSilence quiet;
+    h5::Id file = h5::create_file(out.temp_path(), name);
+    const hid_t root = file.get();
+    h5::write_attr(root, "format", std::string(kFormat), name);
+    h5::write_attr(root, "format_version_major", kParticleFormatMajor, name);
+    h5::write_attr(root, "format_version_minor", kParticleFormatMinor, name);
+    h5::write_attr(root, "dr", meta.dr, name);
+    h5::write_attr(root, "time", meta.time, name);
+    h5::write_attr(root, "step", meta.step, name);
+    h5::write_attr(root, "case_name", meta.case_name, name);
+    h5::write_attr(root, "creator", meta.creator, name);
+    h5::write_attr(root, "local_origin", meta.local_origin, name);
+    h5::write_attr(root, "crs", meta.crs, name);
+    h5::write_attr(root, "next_id", meta.next_id, name);
+    h5::write_attr(root, "count", static_cast<std::uint64_t>(n), name);
+
+    p.for_each_field([&](const FieldInfo& info, const auto& v) {
+      using T = typename std::decay_t<decltype(v)>::value_type;
+      check_registry<T>(info);
+      // Only the owned particles [0, n) are written: ghosts belong to another rank.
+      h5::Id ds = h5::write_dataset(root, std::string(info.name), h5::scalar_of(info.type),
+                                    info.components, n, v.data(), compression, name);
+      h5::write_attr(ds.get(), "unit", std::string(info.unit), name);
+      h5::write_attr(ds.get(), "meaning", std::string(info.meaning), name);
+    });
+    h5::close_file(file, name);
+  }
+  out.commit();
+}
+
+ParticleFile read_particle_file(const std::filesystem::path& path) {
+  const h5::Reader r{path.string()};
+  h5::ErrorSilence quiet;
+  h5::Id file = h5::open_file(path, r);
+  const hid_t root = file.get();
+
+  // Identity and version first: everything after depends on the layout they promise.
+  if (!h5::has_attr(root, "format"))
+    r.refuse("attribute 'format'", "missing: not a sphworks particle file",
+             "give a particle file written by sph-mesh2particles, sph-wall or sph-solve");
+  const std::string format = h5::read_string_attr(root, "format", r, "");
+  if (format != kFormat)
+    r.refuse("attribute 'format'", "is '" + format + "', expected '" + kFormat + "'",
+             "give a particle file (this is not one)");
+  const auto major = h5::read_int_attr(root, "format_version_major", r, "");
+  const auto minor = h5::read_int_attr(root, "format_version_minor", r, "");
+  const std::string version = std::to_string(major) + "." + std::to_string(minor);
+  const std::string ours = std::to_string(kParticleFormatMajor) + ".x";
+  if (major > kParticleFormatMajor)
+    r.refuse("attribute 'format_version_major'",
+             "written by a newer sphworks (format " + version + ", this build reads " + ours + ")",
+             "upgrade sphworks");
+  if (major < kParticleFormatMajor)
+    r.refuse("attribute 'format_version_major'",
+             "written by an older sphworks (format " + version + ", this build reads " + ours + ")",
+             "regenerate the file with this version");
+  // A newer minor only adds datasets or attributes, which this reader ignores.
+
+  ParticleFile out;
+  ParticleMetadata& m = out.meta;
+  m.dr = h5::read_double_attr(root, "dr", r, "");
+  m.time = h5::read_double_attr(root, "time", r, "");
+  m.step = h5::read_int_attr(root, "step", r, "");
+  m.case_name = h5::read_string_attr(root, "case_name", r, "");
+  m.creator = h5::read_string_attr(root, "creator", r, "");
+  m.local_origin = h5::read_vec3_attr(root, "local_origin", r, "");
+  m.crs = h5::read_string_attr(root, "crs", r, "");
+  m.next_id = h5::read_uint_attr(root, "next_id", r, "");
+  const std::uint64_t count = h5::read_uint_attr(root, "count", r, "");
+
+  const std::string fix_missing = "regenerate the file with " + producer(m.creator);
+  // Open and check every dataset before allocating: a refusal costs no memory.
+  std::vector<h5::Dataset> sets;
+  std::string first_name;
+  for (const FieldInfo& info : ParticleSet::fields()) {
+    const std::string dname(info.name);
+    const std::string place = "dataset '" + dname + "'";
+    h5::Dataset d = h5::open_dataset(root, dname, h5::scalar_of(info.type), info.components, r,
+                                     place, fix_missing);
+    if (sets.empty()) {
+      first_name = dname;
+      if (d.rows != count)
+        r.refuse(place, "has " + std::to_string(d.rows) + " entries but attribute 'count' is " +
+                            std::to_string(count),
+                 "the file is inconsistent; regenerate it");
+    } else if (d.rows != sets.front().rows) {
+      r.refuse(place, "has " + std::to_string(d.rows) + " entries, dataset '" + first_name +
+                          "' has " + std::to_string(sets.front().rows),
+               "all datasets must have one entry per particle; regenerate the file");
+    }
+    sets.push_back(std::move(d));
+  }
+
+  out.particles.resize(static_cast<std::size_t>(count));
+  std::size_t k = 0;
+  out.particles.for_each_field([&](const FieldInfo& info, auto& v) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    check_registry<T>(info);
+    h5::read_dataset(sets[k++], h5::scalar_of(info.type), v.data(), r,
+                     "dataset '" + std::string(info.name) + "'");
+  });
+  return out;
+}
+
+}  // namespace sphworks::io

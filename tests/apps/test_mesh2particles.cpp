@@ -1,0 +1,233 @@
+// End-to-end tests of sph-mesh2particles: the executable is run as a user runs it, and its
+// exit code, its messages and the files it leaves are checked.
+#include "sphworks/geometry/primitives.hpp"
+#include "sphworks/io/particle_file.hpp"
+#include "sphworks/io/surface_file.hpp"
+#include "test_files.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+namespace fs = std::filesystem;
+using namespace sphworks;
+using sphworks::test::quote;
+using sphworks::test::run;
+
+namespace {
+
+std::string exe() { return quote(sphworks::test::app("sph-mesh2particles")); }
+fs::path spheric_case() { return sphworks::test::source_dir() / "cases/spheric-test2/case.toml"; }
+
+/// The directory holds no file at all (a failed run must not leave partial output).
+void expect_empty_dir(const fs::path& dir) {
+  if (!fs::exists(dir)) return;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    ADD_FAILURE() << "unexpected output left behind: " << e.path();
+}
+
+/// A failed run: exit code 2, a one-line message containing every `needle`, no output.
+void expect_input_error(const sphworks::test::RunResult& r, const fs::path& out_dir,
+                        std::initializer_list<std::string> needles) {
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(sphworks::test::count_lines(r.output), 1) << r.output;
+  for (const auto& n : needles) EXPECT_NE(r.output.find(n), std::string::npos) << "missing '" << n << "' in: " << r.output;
+  EXPECT_EQ(r.output.find("terminate"), std::string::npos) << r.output;
+  expect_empty_dir(out_dir);
+}
+
+std::string ascii_stl(const TriangleMesh& m, const std::string& bad_vertex = "") {
+  std::string s = "solid test\n";
+  for (std::size_t t = 0; t < m.num_triangles(); ++t) {
+    s += " facet normal 0 0 0\n  outer loop\n";
+    for (int k = 0; k < 3; ++k) {
+      const auto& v = m.vertices[m.triangles[t][k]];
+      if (t == 0 && k == 0 && !bad_vertex.empty())
+        s += "   vertex " + bad_vertex + "\n";
+      else
+        s += "   vertex " + std::to_string(v.x()) + " " + std::to_string(v.y()) + " " +
+             std::to_string(v.z()) + "\n";
+    }
+    s += "  endloop\n endfacet\n";
+  }
+  return s + "endsolid test\n";
+}
+
+}  // namespace
+
+TEST(Mesh2Particles, HelpAndVersion) {
+  auto h = run(exe() + " --help");
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.output.find("--fill"), std::string::npos);
+  auto v = run(exe() + " --version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.output.find("sph-mesh2particles 0."), std::string::npos);
+  auto c = run(exe() + " --help-case");
+  EXPECT_EQ(c.exit_code, 0);
+  EXPECT_NE(c.output.find("lattice.dr"), std::string::npos);
+  auto bad = run(exe() + " --no-such-option");
+  EXPECT_EQ(bad.exit_code, 2);
+}
+
+TEST(Mesh2Particles, SphericDefaultCaseWritesDocumentedFiles) {
+  const auto dir = sphworks::test::scratch_dir();
+  auto r = run(exe() + " " + quote(spheric_case()) + " --out-dir " + quote(dir / "out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"fluid.h5", "surfaces.h5", "fluid.vtu", "surfaces.vtp"})
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  const auto fluid = io::read_particle_file(dir / "out/fluid.h5");
+  // 0.55/12: 27 x 22 x 12 nodes in the water column (cell-centred from the corner x = 3.22).
+  EXPECT_EQ(fluid.particles.size(), 27u * 22u * 12u);
+  EXPECT_NEAR(fluid.meta.dr, 0.55 / 12, 1e-15);
+  const double dr = fluid.meta.dr;
+  for (std::size_t i = 0; i < fluid.particles.size(); ++i) {
+    EXPECT_DOUBLE_EQ(fluid.particles.mass[i], 1000.0 * dr * dr * dr);
+    EXPECT_EQ(fluid.particles.id[i], i);
+  }
+  const auto surfaces = io::read_surface_file(dir / "out/surfaces.h5");
+  ASSERT_EQ(surfaces.bodies.size(), 2u);
+  EXPECT_EQ(surfaces.bodies[0].name, "tank");
+  EXPECT_EQ(surfaces.bodies[0].fluid_side, io::FluidSide::Inside);
+  EXPECT_EQ(surfaces.bodies[1].name, "box");
+  EXPECT_EQ(surfaces.bodies[1].fluid_side, io::FluidSide::Outside);
+  // The tank's floor normal points up, into the water.
+  const auto& tank = surfaces.bodies[0].mesh;
+  bool floor_up = false;
+  for (std::size_t t = 0; t < tank.num_triangles(); ++t) {
+    const auto& a = tank.vertices[tank.triangles[t][0]];
+    const auto& b = tank.vertices[tank.triangles[t][1]];
+    const auto& c = tank.vertices[tank.triangles[t][2]];
+    if (a.z() == 0 && b.z() == 0 && c.z() == 0) floor_up = tank.face_normal(t).z() > 0.99;
+  }
+  EXPECT_TRUE(floor_up);
+  EXPECT_NE(r.output.find("fluid particles: 7128"), std::string::npos) << r.output;
+}
+
+TEST(Mesh2Particles, SphericPaperVariantGives67x54x30) {
+  const auto dir = sphworks::test::scratch_dir();
+  auto r = run(exe() + " " + quote(spheric_case()) + " --variant paper --out-dir " +
+               quote(dir) + " --set output.vtk=false");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(io::read_particle_file(dir / "fluid.h5").particles.size(), 108540u);
+  EXPECT_FALSE(fs::exists(dir / "fluid.vtu"));
+}
+
+TEST(Mesh2Particles, FillFromTheCommandLineAlone) {
+  const auto dir = sphworks::test::scratch_dir();
+  // A 1 x 0.5 x 0.3 m box in mm, dr = 0.05 m, clearance 0: 20 x 10 x 6 nodes.
+  const auto box = geometry::box_mesh(Vec3(0, 0, 0), Vec3(1000, 500, 300));
+  test::write_stl_binary(dir / "tank_mm.stl", box);
+  auto r = run(exe() + " --fill " + quote(dir / "tank_mm.stl") + " --dr 0.05 --scale 0.001 " +
+               "--clearance 0 --out " + quote(dir / "water.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(io::read_particle_file(dir / "water.h5").particles.size(), 20u * 10u * 6u);
+  EXPECT_TRUE(fs::exists(dir / "water-surfaces.h5"));
+  EXPECT_TRUE(fs::exists(dir / "water.vtu"));
+}
+
+TEST(Mesh2Particles, PolyhedronGivesIdenticalCountsInEveryFormat) {
+  const auto dir = sphworks::test::scratch_dir();
+  const Vec3 lo(0.013, -0.021, 0.007), hi(0.517, 0.3, 0.433);
+  const auto box = geometry::box_mesh(lo, hi);
+  test::write_stl_ascii(dir / "p.stl", box);
+  test::write_stl_binary(dir / "pb.stl", box);
+  test::write_stl_binary(dir / "ps.stl", box, /*header_starts_with_solid=*/true);
+  test::write_obj(dir / "p.obj", box);
+  test::write_ply(dir / "p.ply", box);
+  test::write_step_box(dir / "p.step", lo, hi);
+  std::vector<std::size_t> counts;
+  for (const char* f : {"p.stl", "pb.stl", "ps.stl", "p.obj", "p.ply", "p.step"}) {
+    auto r = run(exe() + " --fill " + quote(dir / f) + " --dr 0.02 --out " +
+                 quote(dir / (std::string(f) + ".h5")));
+    ASSERT_EQ(r.exit_code, 0) << f << ": " << r.output;
+    counts.push_back(io::read_particle_file(dir / (std::string(f) + ".h5")).particles.size());
+  }
+  for (std::size_t k = 1; k < counts.size(); ++k) EXPECT_EQ(counts[k], counts[0]) << k;
+  EXPECT_GT(counts[0], 1000u);
+}
+
+TEST(Mesh2ParticlesBadInput, MissingFile) {
+  const auto dir = sphworks::test::scratch_dir();
+  auto r = run(exe() + " --fill " + quote(dir / "nope.stl") + " --dr 0.1 --out " + quote(dir / "out/w.h5"));
+  expect_input_error(r, dir / "out", {"nope.stl"});
+}
+
+TEST(Mesh2ParticlesBadInput, EmptyFile) {
+  const auto dir = sphworks::test::scratch_dir();
+  sphworks::test::write_text(dir / "empty.stl", "");
+  auto r = run(exe() + " --fill " + quote(dir / "empty.stl") + " --dr 0.1 --out " + quote(dir / "out/w.h5"));
+  expect_input_error(r, dir / "out", {"empty.stl", "empty"});
+}
+
+TEST(Mesh2ParticlesBadInput, TruncatedBinaryStl) {
+  const auto dir = sphworks::test::scratch_dir();
+  test::write_stl_binary(dir / "full.stl", geometry::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1)));
+  const auto bytes = sphworks::test::read_text(dir / "full.stl");
+  sphworks::test::write_text(dir / "cut.stl", bytes.substr(0, bytes.size() - 70));
+  auto r = run(exe() + " --fill " + quote(dir / "cut.stl") + " --dr 0.1 --out " + quote(dir / "out/w.h5"));
+  expect_input_error(r, dir / "out", {"cut.stl"});
+}
+
+TEST(Mesh2ParticlesBadInput, NotWatertight) {
+  const auto dir = sphworks::test::scratch_dir();
+  auto box = geometry::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  box.triangles.pop_back();
+  sphworks::test::write_text(dir / "holey.stl", ascii_stl(box));
+  auto r = run(exe() + " --fill " + quote(dir / "holey.stl") + " --dr 0.1 --out " + quote(dir / "out/w.h5"));
+  expect_input_error(r, dir / "out", {"holey.stl", "not closed", "3 border edges"});
+}
+
+TEST(Mesh2ParticlesBadInput, NanVertex) {
+  const auto dir = sphworks::test::scratch_dir();
+  sphworks::test::write_text(dir / "nan.stl",
+                             ascii_stl(geometry::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1)), "nan 0 0"));
+  auto r = run(exe() + " --fill " + quote(dir / "nan.stl") + " --dr 0.1 --out " + quote(dir / "out/w.h5"));
+  expect_input_error(r, dir / "out", {"nan.stl"});
+}
+
+TEST(Mesh2ParticlesBadInput, NonPositiveSpacing) {
+  const auto dir = sphworks::test::scratch_dir();
+  auto r = run(exe() + " " + quote(spheric_case()) + " --set lattice.dr=-0.01 --out-dir " + quote(dir / "out"));
+  expect_input_error(r, dir / "out", {"lattice.dr", "--set"});
+  auto r0 = run(exe() + " --fill x.stl --dr 0 --out " + quote(dir / "out/w.h5"));
+  expect_input_error(r0, dir / "out", {"--dr"});
+}
+
+TEST(Mesh2ParticlesBadInput, UnknownCaseKeySuggestsTheClosest) {
+  const auto dir = sphworks::test::scratch_dir();
+  auto text = sphworks::test::read_text(spheric_case());
+  text.replace(text.find("clearance = 0.25"), 16, "clearence = 0.25");
+  sphworks::test::write_text(dir / "case.toml", text);
+  auto r = run(exe() + " " + quote(dir / "case.toml") + " --out-dir " + quote(dir / "out"));
+  expect_input_error(r, dir / "out", {"case.toml:", "lattice.clearence", "did you mean lattice.clearance"});
+}
+
+TEST(Mesh2ParticlesBadInput, WrongValueType) {
+  const auto dir = sphworks::test::scratch_dir();
+  auto text = sphworks::test::read_text(spheric_case());
+  text.replace(text.find("rho0 = 1000.0"), 13, "rho0 = \"1000\"");
+  sphworks::test::write_text(dir / "case.toml", text);
+  auto r = run(exe() + " " + quote(dir / "case.toml") + " --out-dir " + quote(dir / "out"));
+  expect_input_error(r, dir / "out", {"case.toml:", "fluid.rho0"});
+}
+
+TEST(Mesh2ParticlesBadInput, PeriodNotAWholeNumberOfDr) {
+  const auto dir = sphworks::test::scratch_dir();
+  // 1.0 m across at the paper's dr is 54.55 dr: refused with the 54 dr = 0.99 m fix.
+  auto r = run(exe() + " " + quote(spheric_case()) + " --variant paper" +
+               " --set domain.min=[0,0,0] --set domain.max=[3.22,1.0,1.0]" +
+               " --set 'domain.periodic=[\"y\"]' --out-dir " + quote(dir / "out"));
+  expect_input_error(r, dir / "out", {"domain.periodic", "54.5455 dr", "0.99"});
+}
+
+TEST(Mesh2ParticlesBadInput, NothingWrittenBeforeIsLost) {
+  const auto dir = sphworks::test::scratch_dir();
+  auto ok = run(exe() + " " + quote(spheric_case()) + " --out-dir " + quote(dir));
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  const auto before = sphworks::test::read_text(dir / "fluid.h5");
+  auto bad = run(exe() + " " + quote(spheric_case()) + " --set lattice.dr=abc --out-dir " + quote(dir));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(sphworks::test::read_text(dir / "fluid.h5"), before);
+}
