@@ -5,6 +5,7 @@
 #include "sphworks/core/version.hpp"
 #include "sphworks/geometry/mesh2particles.hpp"
 #include "sphworks/io/case_file.hpp"
+#include "sphworks/io/file_info.hpp"
 #include "sphworks/io/parameters.hpp"
 
 #include <CLI/CLI.hpp>
@@ -57,9 +58,10 @@ int run(int argc, char** argv) {
       "  sph-mesh2particles --fill FILE --dr D --out OUT.h5 [--scale S] [--weld TOL] "
       "[--clearance C]\n\n"
       "Writes fluid.h5 (particles) and surfaces.h5 (solid surfaces), plus fluid.vtu and\n"
-      "surfaces.vtp for ParaView. Case keys: --help-case, or docs/case-file.md.",
+      "surfaces.vtp for ParaView. Case keys: --help-case, or docs/case-file.md.\n"
+      "Exit codes: 0 success, 2 bad usage or input, 1 runtime failure.",
       "sph-mesh2particles"};
-  std::string case_file, variant, out_dir, fill_file, out_file;
+  std::string case_file, variant, out_dir, fill_file, out_file, info_file;
   std::vector<std::string> sets;
   double dr = 0, scale = 1, weld = 0, clearance = 0.25;
   bool quiet = false, help_case = false, version_flag = false;
@@ -75,6 +77,7 @@ int run(int argc, char** argv) {
   app.add_option("--clearance", clearance,
                  "clearance from the surface in multiples of dr (with --fill, default 0.25)");
   app.add_flag("--quiet,-q", quiet, "print warnings and errors only");
+  app.add_option("--info", info_file, "summarise a particle or surface file (.h5) and exit");
   app.add_flag("--help-case", help_case, "list every case-file key and exit");
   app.add_flag("--version", version_flag, "print the version and exit");
   try {
@@ -87,6 +90,10 @@ int run(int argc, char** argv) {
   }
   if (version_flag) {
     std::cout << "sph-mesh2particles " << version() << " (" << revision() << ")\n";
+    return kExitOk;
+  }
+  if (!info_file.empty()) {
+    std::cout << io::describe_file(info_file);
     return kExitOk;
   }
   if (help_case) {

@@ -7,7 +7,7 @@ target_link_libraries(sphworks_io
   PUBLIC sphworks::core
   PRIVATE sphworks::options sphworks_hdf5 tomlplusplus::tomlplusplus ${VTK_LIBRARIES})
 
-target_sources(sphworks_io PRIVATE src/atomic_file.cpp)
+target_sources(sphworks_io PRIVATE src/atomic_file.cpp src/file_info.cpp)
 
 # --- particle and surface files, VTK writers ---
 target_sources(sphworks_io PRIVATE src/hdf5_util.cpp src/particle_file.cpp src/surface_file.cpp

@@ -1,5 +1,5 @@
 # End-to-end tests of the executables: run as a user runs them, exit codes, messages and files.
 sphworks_test(test_app_mesh2particles SOURCES test_mesh2particles.cpp
-              LIBS sphworks::io sphworks::geometry sphworks_geometry_test_files
+              LIBS sphworks::io sphworks::geometry sphworks_geometry_test_files sphworks_hdf5
               LABELS apps TIMEOUT 300)
 add_dependencies(test_app_mesh2particles sph-mesh2particles)

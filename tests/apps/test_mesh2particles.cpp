@@ -7,6 +7,7 @@
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <cmath>
 #include <cstring>
@@ -32,7 +33,12 @@ void expect_empty_dir(const fs::path& dir) {
 void expect_input_error(const sphworks::test::RunResult& r, const fs::path& out_dir,
                         std::initializer_list<std::string> needles) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_EQ(sphworks::test::count_lines(r.output), 1) << r.output;
+  // Progress lines may come first; the error itself is the last line, and the only one.
+  const auto last = r.output.rfind("error: ");
+  ASSERT_NE(last, std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("error: "), last) << r.output;
+  EXPECT_EQ(sphworks::test::count_lines(r.output.substr(last)), 1) << r.output;
+  EXPECT_EQ(r.output.find("warning: "), std::string::npos) << r.output;
   for (const auto& n : needles) EXPECT_NE(r.output.find(n), std::string::npos) << "missing '" << n << "' in: " << r.output;
   EXPECT_EQ(r.output.find("terminate"), std::string::npos) << r.output;
   expect_empty_dir(out_dir);
@@ -230,4 +236,107 @@ TEST(Mesh2ParticlesBadInput, NothingWrittenBeforeIsLost) {
   auto bad = run(exe() + " " + quote(spheric_case()) + " --set lattice.dr=abc --out-dir " + quote(dir));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_EQ(sphworks::test::read_text(dir / "fluid.h5"), before);
+}
+
+TEST(Mesh2Particles, InfoSummarisesBothFileKinds) {
+  const auto dir = sphworks::test::scratch_dir();
+  ASSERT_EQ(run(exe() + " " + quote(spheric_case()) + " --out-dir " + quote(dir)).exit_code, 0);
+  auto p = run(exe() + " --info " + quote(dir / "fluid.h5"));
+  EXPECT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_NE(p.output.find("particles: 7128 (fluid 7128"), std::string::npos) << p.output;
+  auto s = run(exe() + " --info " + quote(dir / "surfaces.h5"));
+  EXPECT_EQ(s.exit_code, 0) << s.output;
+  EXPECT_NE(s.output.find("body box: 12 triangles, fluid outside, closed"), std::string::npos)
+      << s.output;
+}
+
+TEST(Mesh2ParticlesBadInput, Hdf5FileWithADatasetMissing) {
+  const auto dir = sphworks::test::scratch_dir();
+  ASSERT_EQ(run(exe() + " " + quote(spheric_case()) + " --out-dir " + quote(dir)).exit_code, 0);
+  {
+    const hid_t f = H5Fopen((dir / "fluid.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    ASSERT_GE(H5Ldelete(f, "mass", H5P_DEFAULT), 0);
+    H5Fclose(f);
+  }
+  auto r = run(exe() + " --info " + quote(dir / "fluid.h5"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(sphworks::test::count_lines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("fluid.h5"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'mass'"), std::string::npos) << r.output;
+}
+
+TEST(Mesh2Particles, StepSphereMatchesTheExactSphereCount) {
+  const auto dir = sphworks::test::scratch_dir();
+  const double dr = 0.01, R = 0.1;  // 20 particles across
+  const Vec3 c(0.0031, -0.0017, 0.0043);
+  test::write_step_sphere(dir / "ball.step", c, R);
+  auto r = run(exe() + " --fill " + quote(dir / "ball.step") + " --dr " + std::to_string(dr) +
+               " --clearance 0 --out " + quote(dir / "ball.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto n = io::read_particle_file(dir / "ball.h5").particles.size();
+  // The exact sphere's count: lattice nodes (i + 1/2) dr strictly inside |x - c| < R.
+  std::size_t exact = 0;
+  for (int i = -12; i < 12; ++i)
+    for (int j = -12; j < 12; ++j)
+      for (int k = -12; k < 12; ++k)
+        exact += (dr * Vec3(i + 0.5, j + 0.5, k + 0.5) - c).norm() < R;
+  EXPECT_GT(exact, 4000u);
+  EXPECT_NEAR(double(n), double(exact), 0.005 * exact) << "gmsh sphere " << n << ", exact " << exact;
+}
+
+namespace {
+/// A case with a tank of water and a DEM terrain beside it.
+std::string terrain_case(const std::string& dem, const std::string& extra = "") {
+  return "[lattice]\ndr = 1.0\norigin = [0, 0, 0]\n"
+         "[geometry.water]\ntype = \"box\"\nrole = \"fluid\"\nmin = [500000, 5000000, 100]\n"
+         "max = [500004, 5000004, 102]\n"
+         "[geometry.valley]\ntype = \"dem\"\nrole = \"terrain\"\nfile = \"" + dem + "\"\n" + extra;
+}
+}  // namespace
+
+TEST(Mesh2Particles, UtmDemKeepsPrecisionThroughTheLocalOrigin) {
+  const auto dir = sphworks::test::scratch_dir();
+  const int nx = 6, ny = 5;
+  std::vector<double> z(nx * ny);
+  for (int k = 0; k < nx * ny; ++k) z[k] = 90.0 + 0.125 * k;
+  test::write_esri_ascii(dir / "valley.asc", nx, ny, 499998.0, 4999997.0, 2.0, z);
+  sphworks::test::write_text(dir / "case.toml", terrain_case("valley.asc"));
+  auto r = run(exe() + " " + quote(dir / "case.toml") + " --out-dir " + quote(dir / "out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto f = io::read_particle_file(dir / "out/fluid.h5");
+  const auto s = io::read_surface_file(dir / "out/surfaces.h5");
+  EXPECT_EQ(f.meta.local_origin, s.local_origin);
+  EXPECT_GT(f.meta.local_origin.y(), 4.9e6);
+  ASSERT_EQ(f.particles.size(), 4u * 4u * 2u);
+  for (const auto& p : f.particles.position) EXPECT_LT(p.head<2>().norm(), 100.0);  // small
+  // Absolute = local origin + position, to well under a millimetre.
+  const Vec3 first = f.particles.position[0] + f.meta.local_origin;
+  EXPECT_NEAR(first.x(), 500000.5, 1e-6);
+  EXPECT_NEAR(first.y(), 5000000.5, 1e-6);
+  EXPECT_NEAR(first.z(), 100.5, 1e-6);
+  ASSERT_EQ(s.bodies.size(), 1u);
+  EXPECT_EQ(s.bodies[0].fluid_side, io::FluidSide::Up);
+}
+
+TEST(Mesh2ParticlesBadInput, DemNoDataAndDegrees) {
+  const auto dir = sphworks::test::scratch_dir();
+  std::vector<double> z(16, 10.0);
+  z[5] = -9999;
+  test::write_esri_ascii(dir / "holes.asc", 4, 4, 500000, 5000000, 1.0, z, -9999);
+  sphworks::test::write_text(dir / "holes.toml", terrain_case("holes.asc"));
+  auto r = run(exe() + " " + quote(dir / "holes.toml") + " --out-dir " + quote(dir / "out"));
+  expect_input_error(r, dir / "out", {"holes.asc", "no-data", "nodata"});
+  // The same DEM with the fill policy is accepted.
+  sphworks::test::write_text(dir / "filled.toml",
+                             terrain_case("holes.asc", "nodata = \"fill\"\nnodata_fill = 10.0\n"));
+  auto ok = run(exe() + " " + quote(dir / "filled.toml") + " --out-dir " + quote(dir / "ok"));
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+
+  test::write_geotiff(dir / "deg.tif", 4, 4, {2.0, 0.001, 0, 45.0, 0, -0.001}, std::vector<double>(16, 5.0),
+                      std::nullopt, 4326);
+  sphworks::test::write_text(dir / "deg.toml", terrain_case("deg.tif"));
+  auto d = run(exe() + " " + quote(dir / "deg.toml") + " --out-dir " + quote(dir / "out"));
+  expect_input_error(r, dir / "out", {"holes.asc"});
+  expect_input_error(d, dir / "out", {"deg.tif", "degrees", "project_to"});
 }
