@@ -326,17 +326,27 @@ TEST(Mesh2ParticlesBadInput, DemNoDataAndDegrees) {
   test::write_esri_ascii(dir / "holes.asc", 4, 4, 500000, 5000000, 1.0, z, -9999);
   sphworks::test::write_text(dir / "holes.toml", terrain_case("holes.asc"));
   auto r = run(exe() + " " + quote(dir / "holes.toml") + " --out-dir " + quote(dir / "out"));
-  expect_input_error(r, dir / "out", {"holes.asc", "no-data", "nodata"});
+  expect_input_error(r, dir / "out", {"holes.asc", "no-data", "geometry.valley.nodata"});
   // The same DEM with the fill policy is accepted.
   sphworks::test::write_text(dir / "filled.toml",
                              terrain_case("holes.asc", "nodata = \"fill\"\nnodata_fill = 10.0\n"));
   auto ok = run(exe() + " " + quote(dir / "filled.toml") + " --out-dir " + quote(dir / "ok"));
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  // ... and so is GDAL's interpolation from the surrounding cells (all at 10 m here).
+  sphworks::test::write_text(dir / "interp.toml",
+                             terrain_case("holes.asc", "nodata = \"interpolate\"\n"));
+  auto in = run(exe() + " " + quote(dir / "interp.toml") + " --out-dir " + quote(dir / "in"));
+  ASSERT_EQ(in.exit_code, 0) << in.output;
+  const auto terrain = io::read_surface_file(dir / "in/surfaces.h5");
+  ASSERT_EQ(terrain.bodies.size(), 1u);
+  ASSERT_EQ(terrain.bodies[0].mesh.num_vertices(), 16u);
+  for (const auto& v : terrain.bodies[0].mesh.vertices)
+    EXPECT_NEAR(v.z() + terrain.local_origin.z(), 10.0, 1e-9);
 
   test::write_geotiff(dir / "deg.tif", 4, 4, {2.0, 0.001, 0, 45.0, 0, -0.001}, std::vector<double>(16, 5.0),
                       std::nullopt, 4326);
   sphworks::test::write_text(dir / "deg.toml", terrain_case("deg.tif"));
   auto d = run(exe() + " " + quote(dir / "deg.toml") + " --out-dir " + quote(dir / "out"));
   expect_input_error(r, dir / "out", {"holes.asc"});
-  expect_input_error(d, dir / "out", {"deg.tif", "degrees", "project_to"});
+  expect_input_error(d, dir / "out", {"deg.tif", "degrees", "geometry.valley.project_to"});
 }

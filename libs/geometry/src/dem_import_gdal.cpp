@@ -4,16 +4,19 @@
 #include "sphworks/core/error.hpp"
 
 #include <cpl_error.h>
+#include <gdal_alg.h>
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace sphworks::geometry {
 namespace {
@@ -51,10 +54,30 @@ std::string crs_name(const OGRSpatialReference& s) {
   return out;
 }
 
+/// Fills no-data cells from their valid neighbourhood with GDAL's own interpolation
+/// (GDALFillNodata: inverse-distance weighting along search rays), on an in-memory copy.
+template <class Fail>
+void interpolate_nodata(std::vector<double>& z, const std::vector<std::uint8_t>& valid, int nx,
+                        int ny, Fail& fail) {
+  GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
+  if (!mem) fail("GDAL has no in-memory driver", "reinstall GDAL");
+  std::unique_ptr<GDALDataset> data(mem->Create("", nx, ny, 1, GDT_Float64, nullptr));
+  std::unique_ptr<GDALDataset> mask(mem->Create("", nx, ny, 1, GDT_Byte, nullptr));
+  auto* zb = data->GetRasterBand(1);
+  auto* mb = mask->GetRasterBand(1);
+  std::vector<std::uint8_t> m(valid);
+  if (zb->RasterIO(GF_Write, 0, 0, nx, ny, z.data(), nx, ny, GDT_Float64, 0, 0, nullptr) != CE_None ||
+      mb->RasterIO(GF_Write, 0, 0, nx, ny, m.data(), nx, ny, GDT_Byte, 0, 0, nullptr) != CE_None ||
+      GDALFillNodata(zb, mb, std::max(nx, ny), 0, 0, nullptr, nullptr, nullptr) != CE_None ||
+      zb->RasterIO(GF_Read, 0, 0, nx, ny, z.data(), nx, ny, GDT_Float64, 0, 0, nullptr) != CE_None)
+    fail("cannot interpolate the no-data cells: " + gdal_error(), "repair the DEM");
+}
+
 }  // namespace
 
 DemSurface read_dem(const std::filesystem::path& file, const DemOptions& options) {
   const std::string name = file.string();
+  const std::string place = options.place.empty() ? "geometry.NAME" : options.place;
   auto fail = [&](const std::string& what, const std::string& fix) {
     throw InputError(input_message(name, "", what, fix));
   };
@@ -93,17 +116,23 @@ DemSurface read_dem(const std::filesystem::path& file, const DemOptions& options
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
   std::size_t bad = 0, first = 0;
+  std::vector<std::uint8_t> valid(z.size(), 1);
   for (std::size_t k = 0; k < z.size(); ++k)
     if (std::isnan(z[k]) || (has_nodata && z[k] == nodata)) {
       if (bad++ == 0) first = k;
+      valid[k] = 0;
       if (options.nodata == DemOptions::NoData::Fill) z[k] = options.fill_value;
     }
   if (bad && options.nodata == DemOptions::NoData::Error) {
     std::ostringstream what;
     what << bad << " no-data cell" << (bad > 1 ? "s" : "") << ", the first at row " << first / nx
          << ", column " << first % nx << " (0-based, row 0 = first row of the raster)";
-    fail(what.str(), "set geometry.<name>.nodata = \"fill\" with nodata_fill = <elevation m>, "
-                     "or repair the DEM");
+    fail(what.str(), "set " + place + ".nodata = \"interpolate\", or \"fill\" with " + place +
+                         ".nodata_fill = <elevation m>, or repair the DEM");
+  }
+  if (bad && options.nodata == DemOptions::NoData::Interpolate) {
+    if (bad == z.size()) fail("every cell of the DEM is no-data", "export the DEM again");
+    interpolate_nodata(z, valid, nx, ny, fail);
   }
 
   DemSurface out;
@@ -125,7 +154,7 @@ DemSurface read_dem(const std::filesystem::path& file, const DemOptions& options
   const bool has_crs = src && !src->IsEmpty();
   if (has_crs && src->IsGeographic() && options.project_to.empty())
     fail("DEM is in geographic degrees (" + crs_name(*src) + ")",
-         "reproject it (gdalwarp -t_srs EPSG:326xx) or set geometry.<name>.project_to");
+         "reproject it (gdalwarp -t_srs EPSG:326xx) or set " + place + ".project_to");
   if (!options.project_to.empty()) {
     if (!has_crs)
       fail("project_to is set but the DEM has no CRS to project from",
@@ -152,7 +181,7 @@ DemSurface read_dem(const std::filesystem::path& file, const DemOptions& options
   } else if (has_crs) {
     if (std::abs(src->GetLinearUnits() - 1.0) > 1e-12)
       fail("the DEM's CRS (" + crs_name(*src) + ") is not in metres",
-           "reproject it to a metre CRS or set geometry.<name>.project_to");
+           "reproject it to a metre CRS or set " + place + ".project_to");
     out.crs = crs_name(*src);
   }
 

@@ -79,9 +79,18 @@ Body load_body(const io::CaseConfig& c, const std::string& name, double dr,
                                      "a DEM is an open surface and can only have role \"terrain\"",
                                      "set role = \"terrain\""));
     DemOptions opt;
-    opt.nodata = c.string(key(name, "nodata")) == "fill" ? DemOptions::NoData::Fill
-                                                        : DemOptions::NoData::Error;
-    if (c.has(key(name, "nodata_fill"))) opt.fill_value = c.real(key(name, "nodata_fill"));
+    const std::string nodata = c.string(key(name, "nodata"));
+    opt.nodata = nodata == "fill"          ? DemOptions::NoData::Fill
+                 : nodata == "interpolate" ? DemOptions::NoData::Interpolate
+                                           : DemOptions::NoData::Error;
+    if (opt.nodata == DemOptions::NoData::Fill) {
+      if (!c.has(key(name, "nodata_fill")))
+        throw InputError(input_message(c.where(key(name, "nodata")), key(name, "nodata"),
+                                       "nodata = \"fill\" needs the elevation to fill with",
+                                       "set " + key(name, "nodata_fill") + " = <elevation m>"));
+      opt.fill_value = c.real(key(name, "nodata_fill"));
+    }
+    opt.place = "geometry." + name;
     if (c.has(key(name, "project_to"))) opt.project_to = c.string(key(name, "project_to"));
     DemSurface dem = read_dem(c.path(key(name, "file")), opt);
     b.mesh = dem.mesh;

@@ -8,8 +8,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <unordered_map>
 
@@ -55,6 +57,60 @@ void check_binary_stl_size(const std::filesystem::path& file) {
             " triangles, so expected " + std::to_string(expected) + " bytes, actual " +
             std::to_string(size),
         "export the STL again (a copy may have been cut short)"));
+}
+
+// assimp 5.2's PLY parser loops forever on some malformed headers (an element count that is
+// not a number, a header without end_header). The header is small and line-based, so its
+// shape is checked here before assimp sees the file; everything else is assimp's to judge.
+void check_ply_header(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  std::size_t bytes = 0;
+  bool first = true;
+  auto bad = [&](const std::string& what) {
+    return InputError(input_message(file.string(), "", "corrupt PLY header: " + what,
+                                    "export the PLY again"));
+  };
+  while (std::getline(in, line) && bytes < (1u << 16)) {
+    bytes += line.size() + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (first) {
+      if (line != "ply" && line != "PLY") return;  // assimp reports the bad magic number
+      first = false;
+      continue;
+    }
+    if (line == "end_header") return;
+    if (line.rfind("element", 0) == 0) {
+      std::istringstream words(line);
+      std::string kw, name, count;
+      words >> kw >> name >> count;
+      if (count.empty() || !std::all_of(count.begin(), count.end(),
+                                        [](unsigned char c) { return std::isdigit(c); }))
+        throw bad("'" + line + "' has no element count");
+    }
+  }
+  if (!first) throw bad("no end_header line");
+}
+
+void check_finite(const std::filesystem::path& file, const aiScene* scene) {
+  for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
+    const aiMesh* a = scene->mMeshes[k];
+    for (unsigned v = 0; v < a->mNumVertices; ++v) {
+      const aiVector3D& p = a->mVertices[v];
+      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) continue;
+      unsigned face = 0;
+      while (face < a->mNumFaces &&
+             std::find(a->mFaces[face].mIndices,
+                       a->mFaces[face].mIndices + a->mFaces[face].mNumIndices,
+                       v) == a->mFaces[face].mIndices + a->mFaces[face].mNumIndices)
+        ++face;
+      std::string what = "vertex " + std::to_string(v) + " (of triangle " + std::to_string(face) +
+                         (scene->mNumMeshes > 1 ? ", mesh " + std::to_string(k) : "") +
+                         ") has a non-finite coordinate (" + std::to_string(p.x) + ", " +
+                         std::to_string(p.y) + ", " + std::to_string(p.z) + ")";
+      throw InputError(input_message(file.string(), "", what, "repair the mesh"));
+    }
+  }
 }
 
 struct Collector {
@@ -116,7 +172,9 @@ void weld_identical(TriangleMesh& m) {
 }  // namespace
 
 TriangleMesh read_mesh_assimp(const std::filesystem::path& file) {
-  if (lower_extension(file) == ".stl") check_binary_stl_size(file);
+  const std::string ext = lower_extension(file);
+  if (ext == ".stl") check_binary_stl_size(file);
+  if (ext == ".ply") check_ply_header(file);
   Assimp::Importer importer;
   // Normals, colours and texture coordinates are dropped before joining, so vertices at one
   // position join even where the file gives each facet its own normal (every STL does).
@@ -124,13 +182,19 @@ TriangleMesh read_mesh_assimp(const std::filesystem::path& file) {
                               aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
                                   aiComponent_COLORS | aiComponent_TEXCOORDS);
   // Nothing that moves, adds or flips geometry (no FixInfacingNormals, no PreTransform).
-  const unsigned flags =
-      aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices;
-  const aiScene* scene = importer.ReadFile(file.string(), flags);
-  if (!scene || !scene->mRootNode)
-    throw InputError(input_message(file.string(), "",
-                                   std::string("cannot read the mesh: ") + importer.GetErrorString(),
-                                   "check that the file is a valid STL, OBJ or PLY"));
+  const aiScene* scene =
+      importer.ReadFile(file.string(), aiProcess_RemoveComponent | aiProcess_Triangulate);
+  auto unreadable = [&] {
+    return InputError(input_message(
+        file.string(), "", std::string("cannot read the mesh: ") + importer.GetErrorString(),
+        "check that the file is a valid STL, OBJ or PLY"));
+  };
+  if (!scene || !scene->mRootNode) throw unreadable();
+  // Non-finite vertices are reported before joining: assimp's JoinIdenticalVertices compares
+  // by distance, and a NaN vertex may be merged into a finite one and vanish silently.
+  check_finite(file, scene);
+  scene = importer.ApplyPostProcessing(aiProcess_JoinIdenticalVertices);
+  if (!scene) throw unreadable();
   Collector c{scene, {}};
   c.node(scene->mRootNode, aiMatrix4x4());
   weld_identical(c.out);

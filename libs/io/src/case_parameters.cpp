@@ -117,9 +117,9 @@ void geometry_section(ParameterTable& t) {
             .above(0)
             .defaults_to("0.5"));
   t.add(P("geometry.*.nodata", T::String, "",
-          "No-data cells of a `dem`: `error` refuses the grid, `nearest` takes the nearest valid "
-          "cell's elevation, `fill` uses nodata_fill.")
-            .one_of({"error", "nearest", "fill"})
+          "No-data cells of a `dem`: `error` refuses the grid, `interpolate` fills them from the "
+          "surrounding valid cells (GDAL's inverse-distance FillNodata), `fill` uses nodata_fill.")
+            .one_of({"error", "interpolate", "fill"})
             .defaults_to("\"error\""));
   t.add(P("geometry.*.nodata_fill", T::Real, "m",
           "Elevation given to no-data cells of a `dem` when nodata = \"fill\"."));

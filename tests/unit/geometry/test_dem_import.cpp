@@ -145,7 +145,23 @@ TEST(DemImport, NoDataIsAnErrorOrFilled) {
   test::write_esri_ascii(dir / "holes.asc", nx, ny, 0.0, 0.0, 1.0, z, -9999);
   const std::string m = error_of(dir / "holes.asc");
   EXPECT_TRUE(has(m, "2 no-data cells") && has(m, "row 1, column 2")) << m;
-  EXPECT_TRUE(has(m, "nodata = \"fill\"") && has(m, "nodata_fill")) << m;
+  EXPECT_TRUE(has(m, "nodata = \"interpolate\"") && has(m, "\"fill\"") && has(m, "nodata_fill"))
+      << m;
+
+  // Interpolated from the valid cells: no hole stays, values within the ramp's range.
+  DemOptions interp;
+  interp.nodata = DemOptions::NoData::Interpolate;
+  const DemSurface si = read_dem(dir / "holes.asc", interp);
+  const auto [lo, hi] = std::minmax_element(z.begin(), z.end(), [](double a, double b) {
+    return (a == -9999 ? 1e300 : a) < (b == -9999 ? 1e300 : b);
+  });
+  double zmax = -1e300;
+  for (double v : z) zmax = std::max(zmax, v);
+  (void)hi;
+  for (const auto& v : si.mesh.vertices) {
+    EXPECT_GE(v.z() + si.local_origin.z(), *lo - 1e-9);
+    EXPECT_LE(v.z() + si.local_origin.z(), zmax + 1e-9);
+  }
 
   DemOptions fill;
   fill.nodata = DemOptions::NoData::Fill;

@@ -107,6 +107,28 @@ TEST(MeshImport, EveryMeshFormatReadsTheSamePolyhedron) {
   }
 }
 
+TEST(MeshImport, ObjGroupsMergeIntoOneClosedMesh) {
+  const auto dir = sphworks::test::scratch_dir();
+  const TriangleMesh ref = house();
+  // Walls and roof as two OBJ groups: assimp makes two meshes, whose shared eaves vertices
+  // must be welded into one surface.
+  std::string text;
+  for (const auto& v : ref.vertices)
+    text += "v " + std::to_string(v.x()) + " " + std::to_string(v.y()) + " " +
+            std::to_string(v.z()) + "\n";
+  for (std::size_t t = 0; t < ref.num_triangles(); ++t) {
+    if (t == 0) text += "g walls\n";
+    if (t == 20) text += "g roof\n";
+    const auto& f = ref.triangles[t];
+    text += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " +
+            std::to_string(f[2] + 1) + "\n";
+  }
+  sphworks::test::write_text(dir / "groups.obj", text);
+  const TriangleMesh m = read_mesh(dir / "groups.obj");
+  EXPECT_EQ(m.num_vertices(), 14u);
+  EXPECT_EQ(triangle_set(m), triangle_set(ref));
+}
+
 TEST(MeshImport, ScaleAndCaseInsensitiveExtension) {
   const auto dir = sphworks::test::scratch_dir();
   test::write_stl_binary(dir / "HOUSE.STL", house());
@@ -178,10 +200,18 @@ TEST(MeshImport, MissingEmptyAndUnsupportedFiles) {
 
 TEST(MeshImport, CorruptFilesNameTheLibraryError) {
   const auto dir = sphworks::test::scratch_dir();
-  sphworks::test::write_text(dir / "bad.ply", "ply\nformat ascii 1.0\nelement vertex banana\n");
+  // assimp's own reason is passed on.
+  sphworks::test::write_text(dir / "bad.ply", "this is no PLY file\n");
   const std::string m = error_of(dir / "bad.ply");
-  EXPECT_TRUE(has(m, "cannot read the mesh: ")) << m;
-  EXPECT_GT(m.size(), m.find("cannot read the mesh: ") + 24) << "assimp's reason missing: " << m;
+  EXPECT_TRUE(has(m, "cannot read the mesh: ") && has(m, "magic")) << m;
+  sphworks::test::write_text(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n");
+  const std::string obj = error_of(dir / "bad.obj");
+  EXPECT_TRUE(has(obj, "cannot read the mesh: ") && has(obj, "index")) << obj;
+  // Headers on which assimp 5.2 would hang are refused first.
+  sphworks::test::write_text(dir / "count.ply", "ply\nformat ascii 1.0\nelement vertex banana\n");
+  EXPECT_TRUE(has(error_of(dir / "count.ply"), "corrupt PLY header: 'element vertex banana'"));
+  sphworks::test::write_text(dir / "cut.ply", "ply\nformat ascii 1.0\nelement vertex 3\n");
+  EXPECT_TRUE(has(error_of(dir / "cut.ply"), "no end_header"));
   sphworks::test::write_text(dir / "bad.step", "this is not a STEP file\n");
   ImportOptions o;
   o.cad_mesh_size = 0.1;

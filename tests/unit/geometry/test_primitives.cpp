@@ -109,7 +109,7 @@ TEST(Primitives, IcosphereSevenIsFast) {
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(m.num_triangles(), 327680u);
   EXPECT_LT(s, 2.0);  // a few tens of ms in Release; generous for sanitizer builds
-  EXPECT_NEAR(mesh_volume(m), 4.0 / 3.0 * kPi, 1e-4);
+  EXPECT_NEAR(mesh_volume(m), 4.0 / 3.0 * kPi, 5e-5 * 4.0 / 3.0 * kPi);  // error ~ 3.4e-5
 }
 
 TEST(Primitives, TorusConvergesToPappus) {

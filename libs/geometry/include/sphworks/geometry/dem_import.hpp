@@ -20,8 +20,9 @@
 namespace sphworks::geometry {
 
 struct DemOptions {
-  enum class NoData { Error, Fill } nodata = NoData::Error;
+  enum class NoData { Error, Interpolate, Fill } nodata = NoData::Error;
   double fill_value = 0;   ///< m, elevation given to no-data cells with NoData::Fill
+  std::string place;       ///< case key prefix named in error fixes, e.g. "geometry.valley"
   std::string project_to;  ///< e.g. "EPSG:32631"; anything OGR's SetFromUserInput accepts
 };
 

@@ -38,8 +38,12 @@ namespace detail {
 /// the scene merged with their node transforms applied; coincident vertices welded.
 TriangleMesh read_mesh_assimp(const std::filesystem::path& file);
 
-/// gmsh (OpenCASCADE): opens the CAD file, meshes its surfaces with edge length `mesh_size`
-/// (in the file's units as OpenCASCADE reports them) and returns all surface triangles.
+/// gmsh (OpenCASCADE): opens the CAD file, meshes its surfaces with a uniform edge length
+/// `mesh_size` and returns all surface triangles. STEP/IGES coordinates are converted to metres
+/// from the unit the file declares (usually mm); BREP has no unit and is read as it is. gmsh
+/// is initialised and finalised inside the call (serialised by a mutex), so it must not be
+/// initialised elsewhere in the process at the same time. OpenCASCADE prints its own parse
+/// errors to stdout; they also end up in the InputError.
 TriangleMesh read_cad_gmsh(const std::filesystem::path& file, double mesh_size);
 }  // namespace detail
 
