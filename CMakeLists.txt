@@ -23,6 +23,7 @@ enable_testing()
 add_subdirectory(libs/core)
 add_subdirectory(libs/io)
 add_subdirectory(libs/geometry)
+add_subdirectory(libs/sph)
 add_subdirectory(apps/sph-mesh2particles)
 
 if(SPHWORKS_TESTS)

@@ -350,3 +350,12 @@ TEST(Mesh2ParticlesBadInput, DemNoDataAndDegrees) {
   expect_input_error(r, dir / "out", {"holes.asc"});
   expect_input_error(d, dir / "out", {"deg.tif", "degrees", "geometry.valley.project_to"});
 }
+
+TEST(Mesh2ParticlesBadInput, CorruptStepGivesOneLineAndNoParserNoise) {
+  const auto dir = sphworks::test::scratch_dir();
+  sphworks::test::write_text(dir / "bad.step", "ISO-10303-21;\nHEADER;\ngarbage\n");
+  auto r = run(exe() + " -q --fill " + quote(dir / "bad.step") + " --dr 0.1 --out " +
+               quote(dir / "out/w.h5"));
+  expect_input_error(r, dir / "out", {"bad.step", "OpenCASCADE"});
+  EXPECT_EQ(sphworks::test::count_lines(r.output), 1) << r.output;  // -q: the error alone
+}

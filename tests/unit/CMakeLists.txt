@@ -25,3 +25,6 @@ sphworks_test(test_geometry_import
 sphworks_test(test_geometry_fill
   SOURCES geometry/test_mesh_repair.cpp geometry/test_fill.cpp
   LIBS sphworks::geometry sphworks_geometry_test_files)
+
+# --- sph: kernels ---
+sphworks_test(test_sph_kernels SOURCES sph/test_kernels.cpp LIBS sphworks::sph)

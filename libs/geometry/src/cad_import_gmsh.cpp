@@ -4,8 +4,12 @@
 
 #include <gmsh.h>
 
+#include <cctype>
+#include <cstdio>
+#include <iostream>
 #include <mutex>
 #include <stdexcept>
+#include <unistd.h>
 #include <string>
 #include <unordered_map>
 
@@ -45,6 +49,60 @@ class GmshSession {
   std::lock_guard<std::mutex> lock_;
 };
 
+// OpenCASCADE prints its STEP/IGES parse messages straight to stdout, which gmsh's options
+// cannot silence. While a file is read, stdout is sent to a temporary file; the text is kept
+// for the error message (a user sees one line, not coloured parser noise) and dropped otherwise.
+class StdoutCapture {
+ public:
+  StdoutCapture() {
+    std::cout.flush();
+    std::fflush(stdout);
+    tmp_ = std::tmpfile();
+    saved_ = tmp_ ? ::dup(STDOUT_FILENO) : -1;
+    if (saved_ >= 0) ::dup2(::fileno(tmp_), STDOUT_FILENO);
+  }
+  ~StdoutCapture() { restore(); }
+  StdoutCapture(const StdoutCapture&) = delete;
+  StdoutCapture& operator=(const StdoutCapture&) = delete;
+
+  /// Restores stdout and returns the first non-empty captured line, escape codes removed.
+  std::string restore() {
+    if (saved_ < 0) return text_;
+    std::cout.flush();
+    std::fflush(stdout);
+    ::dup2(saved_, STDOUT_FILENO);
+    ::close(saved_);
+    saved_ = -1;
+    std::rewind(tmp_);
+    std::string all;
+    for (int c; (c = std::fgetc(tmp_)) != EOF;) all.push_back(static_cast<char>(c));
+    std::fclose(tmp_);
+    tmp_ = nullptr;
+    std::string line;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (all[i] == '\x1b') {  // skip an ANSI colour sequence: ESC [ ... final letter
+        while (i + 1 < all.size() && !std::isalpha(static_cast<unsigned char>(all[++i]))) {
+        }
+        continue;
+      }
+      if (all[i] == '\n') {
+        if (line.find_first_not_of(" *") != std::string::npos) break;
+        line.clear();
+        continue;
+      }
+      line.push_back(all[i]);
+    }
+    const auto a = line.find_first_not_of(" *"), b = line.find_last_not_of(" *");
+    text_ = a == std::string::npos ? "" : line.substr(a, b - a + 1);
+    return text_;
+  }
+
+ private:
+  std::FILE* tmp_ = nullptr;
+  int saved_ = -1;
+  std::string text_;
+};
+
 std::string last_gmsh_error(const std::string& fallback) {
   std::string e;
   try {
@@ -55,7 +113,16 @@ std::string last_gmsh_error(const std::string& fallback) {
 }
 
 TriangleMesh mesh_surfaces(const std::string& name, double mesh_size) {
-  gmsh::open(name);
+  {
+    StdoutCapture capture;
+    try {
+      gmsh::open(name);
+    } catch (...) {
+      const std::string said = capture.restore();
+      if (said.empty()) throw;
+      throw std::runtime_error("OpenCASCADE: " + said);
+    }
+  }
   // One uniform edge length: the wall sampling downstream wants even triangles, and no
   // curvature or CAD point size may override the case's choice.
   gmsh::option::setNumber("Mesh.MeshSizeMax", mesh_size);

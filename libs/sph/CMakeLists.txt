@@ -1,0 +1,6 @@
+# sphworks::sph — SPH kernels (header-only value types) and, later, the operators of the
+# schemes. Sits above geometry in the module order; geometry never links it.
+add_library(sphworks_sph INTERFACE)
+add_library(sphworks::sph ALIAS sphworks_sph)
+target_include_directories(sphworks_sph INTERFACE include)
+target_link_libraries(sphworks_sph INTERFACE sphworks::core)
