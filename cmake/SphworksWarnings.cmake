@@ -2,6 +2,10 @@
 add_library(sphworks_options INTERFACE)
 add_library(sphworks::options ALIAS sphworks_options)
 target_compile_options(sphworks_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
+# GCC 12 at -O3 reports false -Wrestrict overlaps inside std::string's operator+ (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(sphworks_options INTERFACE -Wno-restrict)
+endif()
 if(SPHWORKS_WERROR)
   target_compile_options(sphworks_options INTERFACE -Werror)
 endif()
