@@ -25,6 +25,7 @@ add_subdirectory(libs/io)
 add_subdirectory(libs/geometry)
 add_subdirectory(libs/sph)
 add_subdirectory(apps/sph-mesh2particles)
+add_subdirectory(apps/sph-wall)
 
 if(SPHWORKS_TESTS)
   add_subdirectory(tests)

@@ -1,5 +1,6 @@
 // sph-mesh2particles: geometry in (case file, or one mesh on the command line), the fluid
 // particle set and the solid surface set out. Thin: parses the command line and calls libs.
+#include "sphworks/core/app_main.hpp"
 #include "sphworks/core/error.hpp"
 #include "sphworks/core/log.hpp"
 #include "sphworks/core/version.hpp"
@@ -151,13 +152,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitInput;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitRuntime;
-  }
+  return run_guarded([&] { return run(argc, argv); });
 }

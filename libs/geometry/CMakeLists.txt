@@ -20,3 +20,10 @@ target_sources(sphworks_geometry PRIVATE src/mesh_repair.cpp src/solid.cpp src/f
 
 # --- the sph-mesh2particles stage (case -> fluid set + surface set) ---
 target_sources(sphworks_geometry PRIVATE src/mesh2particles.cpp)
+
+# --- the sph-wall stage (surfaces -> walls.h5) ---
+target_sources(sphworks_geometry PRIVATE src/wall_stage.cpp)
+
+# --- walls: surface sampling, fictitious layers, edge fill ---
+target_sources(sphworks_geometry PRIVATE
+  src/wall_sampling.cpp src/wall_patches.cpp src/wall_curved.cpp src/wall_query.cpp)

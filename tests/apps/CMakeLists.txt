@@ -3,3 +3,8 @@ sphworks_test(test_app_mesh2particles SOURCES test_mesh2particles.cpp
               LIBS sphworks::io sphworks::geometry sphworks_geometry_test_files sphworks_hdf5
               LABELS apps TIMEOUT 300)
 add_dependencies(test_app_mesh2particles sph-mesh2particles)
+
+sphworks_test(test_app_wall SOURCES test_wall.cpp
+              LIBS sphworks::io sphworks::geometry sphworks_geometry_test_files
+              LABELS apps TIMEOUT 300)
+add_dependencies(test_app_wall sph-wall sph-mesh2particles)

@@ -28,3 +28,7 @@ sphworks_test(test_geometry_fill
 
 # --- sph: kernels ---
 sphworks_test(test_sph_kernels SOURCES sph/test_kernels.cpp LIBS sphworks::sph)
+
+# --- geometry: walls ---
+sphworks_test(test_geometry_walls SOURCES geometry/test_wall_sampling.cpp
+  LIBS sphworks::geometry sphworks::sph)

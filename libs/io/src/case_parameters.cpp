@@ -123,6 +123,16 @@ void geometry_section(ParameterTable& t) {
             .defaults_to("\"error\""));
   t.add(P("geometry.*.nodata_fill", T::Real, "m",
           "Elevation given to no-data cells of a `dem` when nodata = \"fill\"."));
+  t.add(P("geometry.*.layers", T::Int, "",
+          "sph-wall: fictitious particle layers behind the wall layer of a solid, container or "
+          "terrain (the paper: 3 in the tank, 1 in the valley).")
+            .at_least(0)
+            .at_most(16)
+            .defaults_to("3"));
+  t.add(P("geometry.*.layer_spacing", T::Real, "m",
+          "sph-wall: distance between successive layers along the normal (the paper's valley: "
+          "one layer at 2 dr); default dr.")
+            .above(0));
   t.add(P("geometry.*.project_to", T::String, "",
           "Target CRS of a `dem` given in geographic degrees, e.g. \"EPSG:32631\" (UTM zone "
           "31N); the grid is reprojected into it."));
@@ -130,8 +140,6 @@ void geometry_section(ParameterTable& t) {
 
 void output_section(ParameterTable& t) {
   t.describe_section("output", "Where and how the stages write their files.");
-  t.add(P("output.dir", T::Path, "", "Output folder, relative to the case file.")
-            .defaults_to("\".\""));
   t.add(P("output.vtk", T::Bool, "",
           "Also write VTK files (.vtu, .vtp) for ParaView next to the HDF5 files.")
             .defaults_to("true"));

@@ -346,7 +346,6 @@ TEST(CaseFile, PathsResolveAgainstTheCaseFile) {
   const auto c = CaseConfig::load(file);
   const auto dir = fs::absolute(file).parent_path();
   EXPECT_EQ(c.path("geometry.box.file"), (dir / "meshes" / "box.stl").lexically_normal());
-  EXPECT_EQ(c.path("output.dir"), dir.lexically_normal());
   EXPECT_EQ(c.string("geometry.box.file"), "meshes/box.stl");
   const auto abs = CaseConfig::load(file, "", {"geometry.box.file=/data/b.stl"});
   EXPECT_EQ(abs.path("geometry.box.file"), fs::path("/data/b.stl"));
@@ -391,7 +390,7 @@ TEST(CaseFile, ResolvedListsEveryKeyGroupedByInstance) {
   // All of tank's keys come before water's, water's before box's.
   EXPECT_LT(pos("geometry.tank.translate"), pos("geometry.water.type"));
   EXPECT_LT(pos("geometry.water.translate"), pos("geometry.box.type"));
-  EXPECT_LT(pos("geometry.box.translate"), pos("output.dir"));
+  EXPECT_LT(pos("geometry.box.translate"), pos("output.vtk"));
   EXPECT_EQ(pos("geometry.tank.radius"), -1);  // optional, not set
 }
 

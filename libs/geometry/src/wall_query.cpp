@@ -1,0 +1,100 @@
+// Nearest-feature queries on a body's surface for wall generation: CGAL AABB tree of the
+// welded triangles; which side of the surface a point lies on from the angle-weighted
+// pseudo-normal of the nearest face, edge or vertex (Baerentzen & Aanaes 2005, exact for
+// closed manifold meshes, and correct away from the borders of open ones).
+#include "wall_internal.hpp"
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace sphworks::geometry::wall {
+
+namespace {
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using Triangles = std::vector<K::Triangle_3>;
+using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+Point pt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+}  // namespace
+
+struct SurfaceQuery::Impl {
+  const WeldedMesh* m;
+  Triangles tris;
+  Tree tree;
+  std::vector<Vec3> vertex_normal;
+  std::vector<char> vertex_border;
+};
+
+SurfaceQuery::SurfaceQuery(const WeldedMesh& m) : impl_(std::make_unique<Impl>()) {
+  Impl& I = *impl_;
+  I.m = &m;
+  I.tris.reserve(m.triangles.size());
+  for (const auto& t : m.triangles)
+    I.tris.emplace_back(pt(m.vertices[t[0]]), pt(m.vertices[t[1]]), pt(m.vertices[t[2]]));
+  I.tree.insert(I.tris.begin(), I.tris.end());
+  I.tree.accelerate_distance_queries();
+  I.vertex_normal.assign(m.vertices.size(), Vec3::Zero());
+  I.vertex_border.assign(m.vertices.size(), 0);
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& p = m.vertices[m.triangles[t][k]];
+      const Vec3 a = (m.vertices[m.triangles[t][(k + 1) % 3]] - p).normalized();
+      const Vec3 b = (m.vertices[m.triangles[t][(k + 2) % 3]] - p).normalized();
+      I.vertex_normal[m.triangles[t][k]] += std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * m.normals[t];
+      if (m.neighbours[t][k] == -1) {  // edge k (vertices k, k+1) is an open border
+        I.vertex_border[m.triangles[t][k]] = 1;
+        I.vertex_border[m.triangles[t][(k + 1) % 3]] = 1;
+      }
+    }
+}
+
+SurfaceQuery::~SurfaceQuery() = default;
+SurfaceQuery::SurfaceQuery(SurfaceQuery&&) noexcept = default;
+
+double SurfaceQuery::distance(const Vec3& p) const {
+  return std::sqrt(impl_->tree.squared_distance(pt(p)));
+}
+
+SurfacePoint SurfaceQuery::classify(const Vec3& p) const {
+  const Impl& I = *impl_;
+  const auto [cp, it] = I.tree.closest_point_and_primitive(pt(p));
+  const auto t = static_cast<std::size_t>(it - I.tris.begin());
+  const Vec3 c(cp.x(), cp.y(), cp.z());
+  const auto& tri = I.m->triangles[t];
+  const Vec3 &a = I.m->vertices[tri[0]], &b = I.m->vertices[tri[1]], &d = I.m->vertices[tri[2]];
+  // Barycentric coordinates of the closest point: which feature it lies on.
+  const Vec3 n = (b - a).cross(d - a);
+  const double n2 = n.squaredNorm();
+  const std::array<double, 3> bary{(d - b).cross(c - b).dot(n) / n2, (a - d).cross(c - d).dot(n) / n2,
+                                   (b - a).cross(c - a).dot(n) / n2};
+  const double tol = 1e-9;
+  int zeros = 0, last_zero = -1, nonzero = -1;
+  for (int k = 0; k < 3; ++k) {
+    if (bary[k] <= tol) ++zeros, last_zero = k;
+    else nonzero = k;
+  }
+  SurfacePoint r;
+  r.distance = (p - c).norm();
+  Vec3 N = I.m->normals[t];
+  if (zeros == 1) {
+    const int e = (last_zero + 1) % 3;  // the edge opposite vertex last_zero
+    const auto nb = I.m->neighbours[t][e];
+    if (nb >= 0) N += I.m->normals[nb];
+    else if (nb == -1) r.on_border = true;
+  } else if (zeros >= 2) {
+    const auto v = tri[nonzero < 0 ? 0 : nonzero];
+    N = I.vertex_normal[v];
+    r.on_border = I.vertex_border[v] != 0;
+  }
+  r.behind = r.distance > 0 && (p - c).dot(N) < 0;
+  return r;
+}
+
+}  // namespace sphworks::geometry::wall

@@ -1,0 +1,318 @@
+// generate_walls: wall layer, fictitious layers, trimming, merging and edge fill (see
+// wall_sampling.hpp and docs/walls.md). Sampling and surface queries live in wall_*.cpp.
+#include "sphworks/geometry/wall_sampling.hpp"
+
+#include "sphworks/core/error.hpp"
+#include "wall_internal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace sphworks::geometry {
+
+using wall::PointGrid;
+using wall::Sample;
+
+LayerFractions layer_fractions(WallVolumeRule rule, double dr, double layer_spacing, int layers) {
+  switch (rule) {
+    case WallVolumeRule::Slab: return {1.0, 1.0};
+    case WallVolumeRule::HalfSlab: return {0.5, 1.0};
+    case WallVolumeRule::EndCorrected: break;
+  }
+  if (layers < 1) return {0.5, 1.0};  // nothing to take the correction
+  // Midpoint fluid nodes (spacing dr) over-count by dr^2/24 F'(0), trapezoid layers (spacing
+  // D) by D^2/12 F'(0); F'(0) ~ (F(0) - F(-D))/D moves c = (dr/D)^2/24 + 1/12 of D from the
+  // wall layer to the first fictitious layer.
+  const double q = dr / layer_spacing;
+  const double c = q * q / 24.0 + 1.0 / 12.0;
+  return {0.5 - c, 1.0 + c};
+}
+
+namespace {
+
+struct Particle {
+  Vec3 pos, raw, normal;  // raw: before wrapping into the periodic domain
+  double area = 0, volume = 0;
+  int spec = 0;           // index into the specs
+  int layer = 0;          // 0 wall, k fictitious face offset, -1 fill
+  std::int64_t wall = -1; // index of the parent wall particle (face offsets)
+  double border = std::numeric_limits<double>::infinity();
+  bool alive = true;
+};
+
+std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
+  return (a ^ (b + 0x9E3779B97F4A7C15ull + (a << 6) + (a >> 2))) * 0xBF58476D1CE4E5B9ull;
+}
+
+void check_side(const io::SurfaceBody& b, const WallBodySpec& s) {
+  double vol6 = 0, up = 0;
+  for (std::size_t t = 0; t < b.mesh.triangles.size(); ++t) {
+    const auto& tri = b.mesh.triangles[t];
+    const Vec3 &p = b.mesh.vertices[tri[0]], &q = b.mesh.vertices[tri[1]], &r = b.mesh.vertices[tri[2]];
+    vol6 += p.dot(q.cross(r));
+    up += (q - p).cross(r - p).z();
+  }
+  bool ok = true;
+  if (b.closed && s.side == io::FluidSide::Outside) ok = vol6 > 0;
+  if (b.closed && s.side == io::FluidSide::Inside) ok = vol6 < 0;
+  if (s.side == io::FluidSide::Up) ok = up > 0;
+  if (!ok)
+    throw InputError(input_message(
+        "surface set", "body '" + s.name + "'",
+        "its triangle normals point away from the fluid side '" +
+            std::string(io::fluid_side_name(s.side)) + "'",
+        "wind the triangles so the right-hand normal points into the fluid, or fix the side"));
+}
+
+}  // namespace
+
+ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<WallBodySpec>& specs,
+                           const WallOptions& opt, WallReport& report, Log* log) {
+  const double dr = opt.dr;
+  if (!(dr > 0)) throw InputError(input_message("wall options", "dr", "must be > 0", "give a positive spacing"));
+  for (int a : opt.periodic_axes)
+    if (a < 0 || a > 2 || !(opt.domain_max[a] > opt.domain_min[a]))
+      throw InputError(input_message("wall options", "periodic axis " + std::to_string(a),
+                                     "needs an axis 0..2 with domain_max > domain_min", "set the domain box"));
+  report = WallReport{};
+  const PointGrid wrapper(dr, opt.periodic_axes, opt.domain_min, opt.domain_max);
+  const double md = opt.merge_distance_dr * dr, fill_min = opt.fill_distance_dr * dr;
+
+  struct BodyWork {
+    wall::WeldedMesh mesh;
+    std::unique_ptr<wall::SurfaceQuery> query;
+    std::vector<std::pair<Vec3, Vec3>> extension;  // (node, patch normal)
+    std::vector<std::pair<double, double>> ext_cell;
+    double D = 0;
+    int N = 0;
+    LayerFractions f{0.5, 1};
+  };
+  std::vector<BodyWork> work(specs.size());
+  std::vector<Particle> walls, fict;
+
+  for (std::size_t s = 0; s < specs.size(); ++s) {
+    const WallBodySpec& spec = specs[s];
+    const std::string place = "body '" + spec.name + "'";
+    if (spec.body_index < 0 || static_cast<std::size_t>(spec.body_index) >= surfaces.bodies.size())
+      throw InputError(input_message("surface set", place, "body index " + std::to_string(spec.body_index) + " is out of range",
+                                     "name a body of the surface set"));
+    if (spec.layers < 0 || spec.layer_spacing < 0)
+      throw InputError(input_message("wall options", place, "layers and layer spacing must be >= 0", "fix the body's layers"));
+    const io::SurfaceBody& body = surfaces.bodies[spec.body_index];
+    check_side(body, spec);
+    BodyWork& w = work[s];
+    w.D = spec.layer_spacing > 0 ? spec.layer_spacing : dr;
+    w.N = spec.layers;
+    w.f = layer_fractions(opt.volume_rule, dr, w.D, w.N);
+    w.mesh = wall::weld(body.mesh);
+    WallBodyReport br;
+    br.name = spec.name;
+    br.body_index = spec.body_index;
+    if (w.mesh.triangles.empty()) {
+      br.warnings.push_back("body '" + spec.name + "' has no (non-degenerate) triangles: no walls");
+      report.bodies.push_back(br);
+      continue;
+    }
+    w.query = std::make_unique<wall::SurfaceQuery>(w.mesh);
+    wall::AnalysisOptions ao{dr, opt.lattice_origin, opt.periodic_axes, opt.domain_min, opt.domain_max,
+                             w.N > 0 ? w.N * w.D + 0.5 * w.D : 0.0};
+    auto an = wall::analyse_and_sample_planar(w.mesh, ao);
+    br.planar_patches = an.planar.size();
+    br.curved_regions = an.curved_regions.size();
+    br.periodic_patches_skipped = an.periodic_skipped;
+    std::vector<Sample> samples;
+    for (auto& p : an.planar) {
+      samples.insert(samples.end(), p.samples.begin(), p.samples.end());
+      for (const auto& e : p.extension) {
+        w.extension.push_back({e, p.frame.n});
+        w.ext_cell.push_back({p.frame.su, p.frame.sv});
+      }
+    }
+    std::vector<Vec3> planar_pos;
+    for (const auto& smp : samples) planar_pos.push_back(smp.position);
+    for (std::size_t r = 0; r < an.curved_regions.size(); ++r) {
+      auto c = wall::sample_curved(w.mesh, an.curved_regions[r], opt.curved_radius_dr * dr,
+                                   mix(mix(opt.seed, s), r), planar_pos);
+      for (const auto& smp : c) planar_pos.push_back(smp.position);
+      samples.insert(samples.end(), c.begin(), c.end());
+    }
+    for (const auto& smp : samples) {
+      Particle p;
+      p.raw = smp.position;
+      p.pos = wrapper.wrap(smp.position);
+      p.normal = smp.normal;
+      p.area = smp.area;
+      p.volume = smp.area * w.D * w.f.wall;
+      p.spec = static_cast<int>(s);
+      p.border = smp.border_distance;
+      walls.push_back(p);
+    }
+    report.bodies.push_back(br);
+  }
+
+  // Face offsets, layer by layer (shallower layers come first and win merges), trimmed where
+  // a point is nearer to another part of its own surface than its depth.
+  int max_layers = 0;
+  for (const auto& w : work) max_layers = std::max(max_layers, w.N);
+  std::vector<char> thin(walls.size(), 0);
+  std::vector<Particle> trimmed;  // fill candidates after the extension nodes
+  for (int k = 1; k <= max_layers; ++k)
+    for (std::size_t i = 0; i < walls.size(); ++i) {
+      const BodyWork& w = work[walls[i].spec];
+      if (k > w.N) continue;
+      Particle p = walls[i];
+      p.raw = walls[i].raw - (k * w.D) * walls[i].normal;
+      p.pos = wrapper.wrap(p.raw);
+      if (w.query->distance(p.raw) < k * w.D - 1e-6 * dr) {
+        ++report.bodies[p.spec].trimmed;
+        if (walls[i].border > w.N * w.D + dr) thin[i] = 1;
+        p.layer = -1;
+        p.volume = walls[i].area * w.D;
+        trimmed.push_back(p);
+        continue;
+      }
+      p.layer = k;
+      p.wall = static_cast<std::int64_t>(i);
+      p.volume = walls[i].area * w.D * (k == 1 ? w.f.first : 1.0);
+      fict.push_back(p);
+    }
+
+  // Merging: every particle against the earlier kept ones (minimum image on periodic axes).
+  PointGrid all(std::max(md, 1e-3 * dr), opt.periodic_axes, opt.domain_min, opt.domain_max);
+  std::vector<Particle*> order;
+  for (auto& p : walls) order.push_back(&p);
+  for (auto& p : fict) order.push_back(&p);
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    std::size_t j;
+    double d;
+    if (md > 0 && all.nearest(order[i]->pos, md, j, d)) {
+      order[j]->volume += order[i]->volume;  // the kept particle represents both volumes
+      order[i]->alive = false;
+      ++report.bodies[order[i]->spec].merged;
+      continue;
+    }
+    all.insert(order[i]->pos, i);
+  }
+
+  // Edge and corner fill from the patch lattices extended past their borders.
+  std::vector<PointGrid> body_grid;
+  for (std::size_t s = 0; s < specs.size(); ++s)
+    body_grid.emplace_back(std::max(fill_min, 1e-3 * dr), opt.periodic_axes, opt.domain_min, opt.domain_max);
+  for (std::size_t i = 0; i < order.size(); ++i)
+    if (order[i]->alive) body_grid[order[i]->spec].insert(order[i]->pos, i);
+  std::vector<Particle> fills;
+  for (std::size_t s = 0; s < specs.size(); ++s) {
+    const BodyWork& w = work[s];
+    if (!w.query || w.N == 0) continue;
+    for (std::size_t e = 0; e < w.extension.size(); ++e)
+      for (int k = 0; k <= w.N; ++k) {
+        const Vec3 raw = w.extension[e].first - (k * w.D) * w.extension[e].second;
+        const auto c = w.query->classify(raw);
+        if (c.on_border || !c.behind || c.distance > w.N * w.D + 0.5 * w.D) continue;
+        const Vec3 p = wrapper.wrap(raw);
+        if (body_grid[s].any_within(p, fill_min) || all.any_within(p, md)) continue;
+        Particle f;
+        f.pos = p;
+        f.spec = static_cast<int>(s);
+        f.layer = -1;
+        f.volume = w.ext_cell[e].first * w.ext_cell[e].second * w.D;
+        body_grid[s].insert(p, order.size() + fills.size());
+        all.insert(p, order.size() + fills.size());
+        fills.push_back(f);
+      }
+    for (const Particle& t : trimmed) {
+      if (t.spec != static_cast<int>(s)) continue;
+      if (body_grid[s].any_within(t.pos, fill_min) || all.any_within(t.pos, md)) continue;
+      Particle f = t;
+      f.wall = -1;
+      body_grid[s].insert(f.pos, order.size() + fills.size());
+      all.insert(f.pos, order.size() + fills.size());
+      fills.push_back(f);
+    }
+  }
+
+  // Ids: kept wall particles first, then fictitious (face offsets by layer, then fill).
+  std::vector<std::int64_t> wall_id(walls.size(), -1);
+  std::vector<PointGrid> wall_grid;
+  for (std::size_t s = 0; s < specs.size(); ++s) wall_grid.emplace_back(dr, opt.periodic_axes, opt.domain_min, opt.domain_max);
+  std::int64_t next = 0;
+  for (std::size_t i = 0; i < walls.size(); ++i)
+    if (walls[i].alive) {
+      wall_id[i] = next++;
+      wall_grid[walls[i].spec].insert(walls[i].pos, i);
+    }
+  auto nearest_wall = [&](const Particle& p) -> std::int64_t {
+    std::size_t j;
+    double d;
+    for (double r = 2 * dr;; r *= 2) {
+      if (wall_grid[p.spec].nearest(p.pos, r, j, d)) return static_cast<std::int64_t>(j);
+      if (r > 1e6 * dr) throw Error("wall generation: a fictitious particle has no wall particle in its body");
+    }
+  };
+  ParticleSet out;
+  std::vector<const Particle*> kept_f;
+  for (const auto& p : fict)
+    if (p.alive) kept_f.push_back(&p);
+  for (const auto& p : fills) kept_f.push_back(&p);
+  out.resize(static_cast<std::size_t>(next) + kept_f.size());
+  report.wall_border_distance.resize(static_cast<std::size_t>(next));
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    if (wall_id[i] < 0) continue;
+    const auto o = static_cast<std::size_t>(wall_id[i]);
+    out.id[o] = o;
+    out.kind[o] = Kind::Wall;
+    out.body[o] = specs[walls[i].spec].body_index;
+    out.parent[o] = -1;
+    out.position[o] = walls[i].pos;
+    out.normal[o] = walls[i].normal;
+    out.volume[o] = walls[i].volume;
+    report.wall_border_distance[o] = walls[i].border;
+    ++report.bodies[walls[i].spec].wall;
+  }
+  for (std::size_t q = 0; q < kept_f.size(); ++q) {
+    const Particle& p = *kept_f[q];
+    const auto o = static_cast<std::size_t>(next) + q;
+    std::int64_t w = p.wall;
+    bool fill = p.layer < 0;
+    if (w < 0 || wall_id[w] < 0) {  // fill, or a face offset whose wall particle merged away
+      w = nearest_wall(p);
+      fill = true;
+    }
+    out.id[o] = o;
+    out.kind[o] = Kind::Fictitious;
+    out.flags[o] = fill ? flag::kFill : 0;
+    out.body[o] = specs[p.spec].body_index;
+    out.parent[o] = wall_id[w];
+    out.position[o] = p.pos;
+    out.normal[o] = walls[w].normal;
+    out.volume[o] = p.volume;
+    ++report.bodies[p.spec].fictitious;
+    if (fill) ++report.bodies[p.spec].fill;
+  }
+  out.set_owned(out.size());
+
+  std::vector<std::size_t> thin_count(specs.size(), 0);
+  for (std::size_t i = 0; i < walls.size(); ++i) thin_count[walls[i].spec] += thin[i];
+  for (std::size_t s = 0; s < specs.size(); ++s) {
+    auto& br = report.bodies[s];
+    report.merged_total += br.merged;
+    if (thin_count[s] > 0) {
+      std::ostringstream m;
+      m << "body '" << specs[s].name << "' is thinner than its " << work[s].N << " layers x "
+        << work[s].D << " m at " << thin_count[s]
+        << " wall particles away from its edges: the layers were trimmed at its mid-surface";
+      br.warnings.push_back(m.str());
+    }
+    if (log) {
+      log->info("walls: body '", br.name, "': ", br.wall, " wall + ", br.fictitious, " fictitious (",
+                br.fill, " fill), ", br.planar_patches, " planar patches, ", br.curved_regions,
+                " curved regions, ", br.trimmed, " trimmed, ", br.merged, " merged");
+      for (const auto& wmsg : br.warnings) log->warn(wmsg);
+    }
+  }
+  return out;
+}
+
+}  // namespace sphworks::geometry
