@@ -3,7 +3,7 @@
 # configures and builds in Release, then optionally runs the test suite or the default case.
 #
 #   bash scripts/setup.sh            install + build
-#   bash scripts/setup.sh --run      install + build + run the main job on cases/spheric-test2
+#   bash scripts/setup.sh --run      install + build + run the pipeline on cases/spheric-test2
 #   bash scripts/setup.sh --test     install + build + run the default test suite
 #
 # Options: --build-dir DIR (default: build), --jobs N (default: all cores), --no-install.
@@ -84,9 +84,11 @@ case "$action" in
     exit "$rc"
     ;;
   run)
-    out="$root/runs/spheric-test2"
-    "$build_dir/apps/sph-mesh2particles/sph-mesh2particles" "$root/cases/spheric-test2/case.toml" \
-      --out-dir "$out"
-    echo "setup: done. Open $out/fluid.vtu and $out/surfaces.vtp in ParaView."
+    # The main job: the pipeline as far as it exists, on the shipped default case.
+    out="$root/runs/spheric-test2/default"
+    case_file="$root/cases/spheric-test2/case.toml"
+    "$build_dir/apps/sph-mesh2particles/sph-mesh2particles" "$case_file" --out-dir "$out"
+    "$build_dir/apps/sph-wall/sph-wall" "$case_file" --run-dir "$out"
+    echo "setup: done. Open $out/fluid.vtu, $out/walls.vtu and $out/surfaces.vtp in ParaView."
     ;;
 esac
