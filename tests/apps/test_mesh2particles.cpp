@@ -359,3 +359,41 @@ TEST(Mesh2ParticlesBadInput, CorruptStepGivesOneLineAndNoParserNoise) {
   expect_input_error(r, dir / "out", {"bad.step", "OpenCASCADE"});
   EXPECT_EQ(sphworks::test::count_lines(r.output), 1) << r.output;  // -q: the error alone
 }
+
+TEST(Mesh2Particles, CylinderReservoirFilledToALevelWithAnInitialVelocity) {
+  const auto dir = sphworks::test::scratch_dir();
+  // A cylindrical reservoir r = 0.5 m, h = 1 m, filled to z = 0.6 m; dr = 0.025 (40 across).
+  sphworks::test::write_text(dir / "case.toml",
+                             "[lattice]\ndr = 0.025\n"
+                             "[fluid]\ninitial_velocity = [0.5, 0, 0]\n"
+                             "[geometry.reservoir]\ntype = \"cylinder\"\nrole = \"fluid\"\n"
+                             "center = [0, 0, 0]\nradius = 0.5\nheight = 1.0\nsegments = 256\n"
+                             "fill_level = 0.6\n");
+  auto r = run(exe() + " " + quote(dir / "case.toml") + " --out-dir " + quote(dir / "out") +
+               " --set lattice.clearance=0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto p = io::read_particle_file(dir / "out/fluid.h5").particles;
+  const double dr = 0.025, expected = M_PI * 0.25 * 0.6 / (dr * dr * dr);
+  EXPECT_NEAR(double(p.size()), expected, 0.01 * expected);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_LT(p.position[i].z(), 0.6);
+    EXPECT_EQ(p.velocity[i], Vec3(0.5, 0, 0));
+  }
+  // Moved by whole lattice spacings, the same fill gives the same count.
+  auto moved = run(exe() + " " + quote(dir / "case.toml") + " --out-dir " + quote(dir / "moved") +
+                   " --set lattice.clearance=0 --set geometry.reservoir.translate=[0.05,-0.1,0]");
+  ASSERT_EQ(moved.exit_code, 0) << moved.output;
+  EXPECT_EQ(io::read_particle_file(dir / "moved/fluid.h5").particles.size(), p.size());
+}
+
+TEST(Mesh2Particles, RepairedWindingIsReported) {
+  const auto dir = sphworks::test::scratch_dir();
+  auto box = geometry::box_mesh(Vec3(0, 0, 0), Vec3(0.5, 0.4, 0.3));
+  std::swap(box.triangles[0][1], box.triangles[0][2]);  // one facet wound the wrong way
+  test::write_stl_ascii(dir / "flipped.stl", box);
+  auto r = run(exe() + " --fill " + quote(dir / "flipped.stl") + " --dr 0.05 --clearance 0 --out " +
+               quote(dir / "w.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("repaired: reoriented faces 1"), std::string::npos) << r.output;
+  EXPECT_EQ(io::read_particle_file(dir / "w.h5").particles.size(), 10u * 8u * 6u);
+}

@@ -310,7 +310,7 @@ std::string summary_text(const Mesh2ParticlesResult& r) {
   for (const auto& g : r.geometry) {
     s << "  " << g.name << " (" << g.type << ", " << g.role << "): " << g.triangles << " triangles";
     if (g.volume > 0) s << ", volume " << g.volume << " m^3";
-    if (!g.repairs.empty()) s << "; " << g.repairs;
+    if (!g.repairs.empty()) s << "; repaired: " << g.repairs;
     s << "\n";
   }
   s << "  fluid particles: " << n << " (dr = " << dr << " m)\n";

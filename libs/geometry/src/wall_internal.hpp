@@ -108,6 +108,11 @@ struct SurfacePoint {
   double distance = 0;
   bool behind = false;       ///< on the non-fluid side
   bool on_border = false;    ///< nearest feature lies on an open border of the surface
+  /// The nearest feature: the interior of `triangle` (0), its edge from vertex a to vertex b
+  /// (1), or vertex a (2). Edge and corner fill use it to find which patches meet there.
+  int feature = 0;
+  std::size_t triangle = 0;
+  std::uint32_t a = 0, b = 0;
 };
 class SurfaceQuery {
  public:

@@ -82,14 +82,20 @@ SurfacePoint SurfaceQuery::classify(const Vec3& p) const {
   }
   SurfacePoint r;
   r.distance = (p - c).norm();
+  r.triangle = t;
   Vec3 N = I.m->normals[t];
   if (zeros == 1) {
     const int e = (last_zero + 1) % 3;  // the edge opposite vertex last_zero
+    r.feature = 1;
+    r.a = tri[e];
+    r.b = tri[(e + 1) % 3];
     const auto nb = I.m->neighbours[t][e];
     if (nb >= 0) N += I.m->normals[nb];
     else if (nb == -1) r.on_border = true;
   } else if (zeros >= 2) {
     const auto v = tri[nonzero < 0 ? 0 : nonzero];
+    r.feature = 2;
+    r.a = v;
     N = I.vertex_normal[v];
     r.on_border = I.vertex_border[v] != 0;
   }

@@ -46,6 +46,60 @@ std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
   return (a ^ (b + 0x9E3779B97F4A7C15ull + (a << 6) + (a >> 2))) * 0xBF58476D1CE4E5B9ull;
 }
 
+// Which planar patch each triangle belongs to (kCurved, kPeriodic for skipped ones), the
+// patches at each vertex and the patch normals: what the wedge ownership needs.
+constexpr int kCurved = -1, kPeriodic = -2;
+struct PatchIndex {
+  std::vector<int> of_triangle;
+  std::vector<std::vector<int>> at_vertex;
+  std::vector<Vec3> normal;
+};
+
+PatchIndex index_patches(const wall::WeldedMesh& m, const wall::SurfaceAnalysis& an) {
+  PatchIndex x;
+  x.of_triangle.assign(m.triangles.size(), kPeriodic);
+  for (const auto& r : an.curved_regions)
+    for (auto t : r) x.of_triangle[t] = kCurved;
+  for (std::size_t p = 0; p < an.planar.size(); ++p) {
+    x.normal.push_back(an.planar[p].frame.n);
+    for (auto t : an.planar[p].triangles) x.of_triangle[t] = static_cast<int>(p);
+  }
+  x.at_vertex.resize(m.vertices.size());
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    for (auto v : m.triangles[t]) {
+      auto& at = x.at_vertex[v];
+      if (std::find(at.begin(), at.end(), x.of_triangle[t]) == at.end()) at.push_back(x.of_triangle[t]);
+    }
+  return x;
+}
+
+// The patch that owns the fill around a point's nearest feature when that feature is an edge
+// or vertex where two or three planar patches meet at right angles (patches on periodic faces
+// do not count): the lowest patch index, so the choice depends on the surface alone. -1 when
+// the feature is a face, touches a curved region, or the angles are not right.
+int wedge_owner(const wall::WeldedMesh& m, const PatchIndex& x, const wall::SurfacePoint& c) {
+  std::vector<int> at;
+  if (c.feature == 1) {
+    const auto& tri = m.triangles[c.triangle];
+    for (int e = 0; e < 3; ++e)
+      if (tri[e] == c.a && tri[(e + 1) % 3] == c.b) {
+        const auto nb = m.neighbours[c.triangle][e];
+        if (nb < 0) return -1;  // open border or non-manifold edge
+        at = {x.of_triangle[c.triangle], x.of_triangle[static_cast<std::size_t>(nb)]};
+      }
+  } else if (c.feature == 2) {
+    at = x.at_vertex[c.a];
+  }
+  std::sort(at.begin(), at.end());
+  at.erase(std::unique(at.begin(), at.end()), at.end());
+  at.erase(std::remove(at.begin(), at.end(), kPeriodic), at.end());
+  if (at.size() < 2 || at.size() > 3 || at.front() == kCurved) return -1;
+  for (std::size_t i = 0; i < at.size(); ++i)
+    for (std::size_t j = i + 1; j < at.size(); ++j)
+      if (std::abs(x.normal[at[i]].dot(x.normal[at[j]])) > 1e-9) return -1;
+  return at.front();
+}
+
 void check_side(const io::SurfaceBody& b, const WallBodySpec& s) {
   double vol6 = 0, up = 0;
   for (std::size_t t = 0; t < b.mesh.triangles.size(); ++t) {
@@ -85,6 +139,8 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
     std::unique_ptr<wall::SurfaceQuery> query;
     std::vector<std::pair<Vec3, Vec3>> extension;  // (node, patch normal)
     std::vector<std::pair<double, double>> ext_cell;
+    std::vector<int> ext_patch;                     // planar patch of each extension node
+    PatchIndex patches;
     double D = 0;
     int N = 0;
     LayerFractions f{0.5, 1};
@@ -123,11 +179,14 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
     br.curved_regions = an.curved_regions.size();
     br.periodic_patches_skipped = an.periodic_skipped;
     std::vector<Sample> samples;
-    for (auto& p : an.planar) {
+    w.patches = index_patches(w.mesh, an);
+    for (std::size_t pi = 0; pi < an.planar.size(); ++pi) {
+      const auto& p = an.planar[pi];
       samples.insert(samples.end(), p.samples.begin(), p.samples.end());
       for (const auto& e : p.extension) {
         w.extension.push_back({e, p.frame.n});
         w.ext_cell.push_back({p.frame.su, p.frame.sv});
+        w.ext_patch.push_back(static_cast<int>(pi));
       }
     }
     std::vector<Vec3> planar_pos;
@@ -196,13 +255,34 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
     all.insert(order[i]->pos, i);
   }
 
-  // Edge and corner fill from the patch lattices extended past their borders.
+  // Edge and corner fill from the patch lattices extended past their borders, in two passes.
+  // 1. Right-angle wedges and corners (the nearest surface feature an edge or vertex where
+  //    planar patches meet at 90 degrees): ONE patch owns the whole wedge (the lowest index of
+  //    those meeting there) and its lattice, continued past its border at depths 0..N D with
+  //    the layer volume fractions, fills it. Behind a 90-degree edge the owner's continued
+  //    layers are planes parallel to the other face, so the wedge quadrature joins the owner's
+  //    own layers seamlessly and meets the other face's layers exactly as the fluid meets a
+  //    wall (midpoint nodes against layers at k D, end-corrected); no half-cell interleaving.
+  //    A candidate closer than the merge distance to a kept particle gives it its volume.
+  // 2. Everything else (other edge angles, curved regions, trimmed face offsets): the greedy
+  //    scheme - a candidate is kept at least fill_distance from the body's particles.
   std::vector<PointGrid> body_grid;
   for (std::size_t s = 0; s < specs.size(); ++s)
     body_grid.emplace_back(std::max(fill_min, 1e-3 * dr), opt.periodic_axes, opt.domain_min, opt.domain_max);
   for (std::size_t i = 0; i < order.size(); ++i)
     if (order[i]->alive) body_grid[order[i]->spec].insert(order[i]->pos, i);
   std::vector<Particle> fills;
+  auto keep_fill = [&](Particle f) {
+    body_grid[f.spec].insert(f.pos, order.size() + fills.size());
+    all.insert(f.pos, order.size() + fills.size());
+    fills.push_back(f);
+  };
+  auto outside_periodic = [&](const Vec3& raw) {  // an image of a candidate made in the domain
+    for (int a : opt.periodic_axes)
+      if (raw[a] < opt.domain_min[a] || raw[a] >= opt.domain_max[a]) return true;
+    return false;
+  };
+  std::vector<std::vector<Particle>> fallback(specs.size());
   for (std::size_t s = 0; s < specs.size(); ++s) {
     const BodyWork& w = work[s];
     if (!w.query || w.N == 0) continue;
@@ -211,25 +291,37 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
         const Vec3 raw = w.extension[e].first - (k * w.D) * w.extension[e].second;
         const auto c = w.query->classify(raw);
         if (c.on_border || !c.behind || c.distance > w.N * w.D + 0.5 * w.D) continue;
-        const Vec3 p = wrapper.wrap(raw);
-        if (body_grid[s].any_within(p, fill_min) || all.any_within(p, md)) continue;
+        const double cell = w.ext_cell[e].first * w.ext_cell[e].second;
         Particle f;
-        f.pos = p;
+        f.raw = raw;
+        f.pos = wrapper.wrap(raw);
         f.spec = static_cast<int>(s);
         f.layer = -1;
-        f.volume = w.ext_cell[e].first * w.ext_cell[e].second * w.D;
-        body_grid[s].insert(p, order.size() + fills.size());
-        all.insert(p, order.size() + fills.size());
-        fills.push_back(f);
+        const int owner = wedge_owner(w.mesh, w.patches, c);
+        if (owner < 0) {  // not a right-angle wedge or corner: greedy pass
+          f.volume = cell * w.D;
+          fallback[s].push_back(f);
+          continue;
+        }
+        if (owner != w.ext_patch[e] || outside_periodic(raw)) continue;
+        f.volume = cell * w.D * (k == 0 ? w.f.wall : k == 1 ? w.f.first : 1.0);
+        std::size_t j;
+        double d;
+        if (md > 0 && all.nearest(f.pos, md, j, d)) {
+          (j < order.size() ? order[j]->volume : fills[j - order.size()].volume) += f.volume;
+          ++report.bodies[s].merged;
+          continue;
+        }
+        keep_fill(f);
       }
-    for (const Particle& t : trimmed) {
-      if (t.spec != static_cast<int>(s)) continue;
-      if (body_grid[s].any_within(t.pos, fill_min) || all.any_within(t.pos, md)) continue;
-      Particle f = t;
+  }
+  for (std::size_t s = 0; s < specs.size(); ++s) {
+    for (const Particle& t : trimmed)
+      if (t.spec == static_cast<int>(s)) fallback[s].push_back(t);
+    for (Particle f : fallback[s]) {
+      if (body_grid[s].any_within(f.pos, fill_min) || all.any_within(f.pos, md)) continue;
       f.wall = -1;
-      body_grid[s].insert(f.pos, order.size() + fills.size());
-      all.insert(f.pos, order.size() + fills.size());
-      fills.push_back(f);
+      keep_fill(f);
     }
   }
 
