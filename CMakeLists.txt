@@ -24,6 +24,7 @@ add_subdirectory(libs/core)
 add_subdirectory(libs/io)
 add_subdirectory(libs/geometry)
 add_subdirectory(libs/sph)
+add_subdirectory(apps/common)
 add_subdirectory(apps/sph-mesh2particles)
 add_subdirectory(apps/sph-wall)
 

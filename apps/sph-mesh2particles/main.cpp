@@ -9,6 +9,8 @@
 #include "sphworks/io/file_info.hpp"
 #include "sphworks/io/parameters.hpp"
 
+#include "command_line.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -65,7 +67,7 @@ int run(int argc, char** argv) {
   std::string case_file, variant, out_dir, fill_file, out_file, info_file;
   std::vector<std::string> sets;
   double dr = 0, scale = 1, weld = 0, clearance = 0.25;
-  bool quiet = false, help_case = false, version_flag = false;
+  bool help_case = false;
   app.add_option("case", case_file, "case file (TOML)");
   app.add_option("--variant", variant, "named variant of the case ([variants.NAME])");
   app.add_option("--set", sets, "override a case key, e.g. --set lattice.dr=0.02")->take_all();
@@ -77,22 +79,11 @@ int run(int argc, char** argv) {
   app.add_option("--weld", weld, "weld vertices closer than TOL m (with --fill)");
   app.add_option("--clearance", clearance,
                  "clearance from the surface in multiples of dr (with --fill, default 0.25)");
-  app.add_flag("--quiet,-q", quiet, "print warnings and errors only");
   app.add_option("--info", info_file, "summarise a particle or surface file (.h5) and exit");
   app.add_flag("--help-case", help_case, "list every case-file key and exit");
-  app.add_flag("--version", version_flag, "print the version and exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "sph-mesh2particles: " << e.what() << " (try --help)\n";
-    return kExitInput;
-  }
-  if (version_flag) {
-    std::cout << "sph-mesh2particles " << version() << " (" << revision() << ")\n";
-    return kExitOk;
-  }
+  apps::CommonFlags common;
+  apps::add_common_flags(app, common);
+  if (const auto done = apps::parse_command_line(app, common, argc, argv)) return *done;
   if (!info_file.empty()) {
     std::cout << io::describe_file(info_file);
     return kExitOk;
@@ -102,7 +93,7 @@ int run(int argc, char** argv) {
     return kExitOk;
   }
 
-  Log log(std::cerr, quiet ? LogLevel::Warn : LogLevel::Info);
+  Log log(std::cerr, common.quiet ? LogLevel::Warn : LogLevel::Info);
   io::CaseConfig config = [&] {
     if (*fill) {
       if (!case_file.empty())

@@ -9,6 +9,8 @@
 #include "sphworks/io/parameters.hpp"
 #include "sphworks/io/vtk_writer.hpp"
 
+#include "command_line.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
@@ -35,7 +37,7 @@ int run(int argc, char** argv) {
   std::vector<std::string> sets;
   double dr = 0, spacing = 0, scale = 1, weld = 0;
   int layers = 3;
-  bool quiet = false, version_flag = false, no_vtk = false;
+  bool no_vtk = false;
   app.add_option("case", case_file, "case file (TOML)");
   app.add_option("--variant", variant, "named variant of the case");
   app.add_option("--set", sets, "override a case key, e.g. --set geometry.tank.layers=3")->take_all();
@@ -49,21 +51,10 @@ int run(int argc, char** argv) {
   app.add_option("--weld", weld, "weld vertices closer than TOL m (with --surface)");
   app.add_option("--out", out_file, "output file (with --surface), e.g. walls.h5");
   app.add_flag("--no-vtk", no_vtk, "do not write the .vtu file");
-  app.add_flag("--quiet,-q", quiet, "print warnings and errors only");
-  app.add_flag("--version", version_flag, "print the version and exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "sph-wall: " << e.what() << " (try --help)\n";
-    return kExitInput;
-  }
-  if (version_flag) {
-    std::cout << "sph-wall " << version() << " (" << revision() << ")\n";
-    return kExitOk;
-  }
-  Log log(std::cerr, quiet ? LogLevel::Warn : LogLevel::Info);
+  apps::CommonFlags common;
+  apps::add_common_flags(app, common);
+  if (const auto done = apps::parse_command_line(app, common, argc, argv)) return *done;
+  Log log(std::cerr, common.quiet ? LogLevel::Warn : LogLevel::Info);
 
   geometry::WallStageInput input;
   fs::path out, vtu;

@@ -29,18 +29,10 @@ void expect_empty_dir(const fs::path& dir) {
     ADD_FAILURE() << "unexpected output left behind: " << e.path();
 }
 
-/// A failed run: exit code 2, a one-line message containing every `needle`, no output.
+/// A failed run: refused with a one-line error naming every needle, and no output left.
 void expect_input_error(const sphworks::test::RunResult& r, const fs::path& out_dir,
-                        std::initializer_list<std::string> needles) {
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  // Progress lines may come first; the error itself is the last line, and the only one.
-  const auto last = r.output.rfind("error: ");
-  ASSERT_NE(last, std::string::npos) << r.output;
-  EXPECT_EQ(r.output.find("error: "), last) << r.output;
-  EXPECT_EQ(sphworks::test::count_lines(r.output.substr(last)), 1) << r.output;
-  EXPECT_EQ(r.output.find("warning: "), std::string::npos) << r.output;
-  for (const auto& n : needles) EXPECT_NE(r.output.find(n), std::string::npos) << "missing '" << n << "' in: " << r.output;
-  EXPECT_EQ(r.output.find("terminate"), std::string::npos) << r.output;
+                        const std::vector<std::string>& needles) {
+  sphworks::test::expect_one_line_input_error(r, needles);
   expect_empty_dir(out_dir);
 }
 

@@ -19,15 +19,10 @@ std::string wall_exe() { return quote(sphworks::test::app("sph-wall")); }
 std::string m2p_exe() { return quote(sphworks::test::app("sph-mesh2particles")); }
 fs::path spheric_case() { return sphworks::test::source_dir() / "cases/spheric-test2/case.toml"; }
 
-/// Exit code 2, the error as the one and last line, naming every needle; no file `absent`.
+/// Refused with a one-line error naming every needle, and the file `absent` not written.
 void expect_refused(const sphworks::test::RunResult& r, const std::vector<std::string>& needles,
                     const fs::path& absent) {
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  const auto last = r.output.rfind("error: ");
-  ASSERT_NE(last, std::string::npos) << r.output;
-  EXPECT_EQ(r.output.find("error: "), last) << r.output;
-  EXPECT_EQ(sphworks::test::count_lines(r.output.substr(last)), 1) << r.output;
-  for (const auto& n : needles) EXPECT_NE(r.output.find(n), std::string::npos) << n << ": " << r.output;
+  sphworks::test::expect_one_line_input_error(r, needles);
   EXPECT_FALSE(fs::exists(absent)) << absent;
 }
 

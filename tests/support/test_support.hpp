@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 
 namespace sphworks::test {
@@ -72,6 +73,21 @@ inline int count_lines(const std::string& text) {
   for (char c : text) n += (c == '\n');
   if (!text.empty() && text.back() != '\n') ++n;
   return n;
+}
+
+/// A refused run as every executable must refuse bad input: exit code 2; progress lines may
+/// come first, then the error as the last line and the only one, naming every needle; no
+/// warning and no crash.
+inline void expect_one_line_input_error(const RunResult& r, const std::vector<std::string>& needles) {
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  const auto last = r.output.rfind("error: ");
+  ASSERT_NE(last, std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("error: "), last) << r.output;
+  EXPECT_EQ(count_lines(r.output.substr(last)), 1) << r.output;
+  EXPECT_EQ(r.output.find("warning: "), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("terminate"), std::string::npos) << r.output;
+  for (const auto& n : needles)
+    EXPECT_NE(r.output.find(n), std::string::npos) << "missing '" << n << "' in: " << r.output;
 }
 
 }  // namespace sphworks::test

@@ -282,6 +282,31 @@ Id open_file(const std::filesystem::path& path, const Reader& r) {
 
 bool has_attr(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }
 
+void check_format(hid_t root, const Reader& r, const std::string& format, int our_major,
+                  const std::string& kind, const std::string& writers) {
+  // Identity and version first: everything after depends on the layout they promise.
+  if (!has_attr(root, "format"))
+    r.refuse("attribute 'format'", "missing: not a sphworks " + kind,
+             "give a " + kind + " written by " + writers);
+  const std::string found = read_string_attr(root, "format", r, "");
+  if (found != format)
+    r.refuse("attribute 'format'", "is '" + found + "', expected '" + format + "'",
+             "give a " + kind + " (this is not one)");
+  const auto major = read_int_attr(root, "format_version_major", r, "");
+  const auto minor = read_int_attr(root, "format_version_minor", r, "");
+  const std::string version = std::to_string(major) + "." + std::to_string(minor);
+  const std::string ours = std::to_string(our_major) + ".x";
+  if (major > our_major)
+    r.refuse("attribute 'format_version_major'",
+             "written by a newer sphworks (format " + version + ", this build reads " + ours + ")",
+             "upgrade sphworks");
+  if (major < our_major)
+    r.refuse("attribute 'format_version_major'",
+             "written by an older sphworks (format " + version + ", this build reads " + ours + ")",
+             "regenerate the file with this version");
+  // A newer minor only adds datasets or attributes, which the readers ignore.
+}
+
 bool has_link(hid_t loc, const std::string& name) {
   return H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0;
 }

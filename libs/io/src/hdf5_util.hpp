@@ -110,6 +110,11 @@ void close_file(Id& file, const std::string& name);
 // --- reading (throw sphworks::InputError through Reader::refuse) ---
 Id open_file(const std::filesystem::path& path, const Reader& r);
 bool has_attr(hid_t obj, const std::string& name);
+/// Checks a file's identity: attribute "format" equal to `format` and a major version equal to
+/// `major` (a newer minor is accepted). `kind` names the file in messages ("particle file"),
+/// `writers` who writes it ("sph-mesh2particles, sph-wall or sph-solve").
+void check_format(hid_t root, const Reader& r, const std::string& format, int major,
+                  const std::string& kind, const std::string& writers);
 bool has_link(hid_t loc, const std::string& name);
 std::string read_string_attr(hid_t obj, const std::string& name, const Reader& r,
                              const std::string& place);

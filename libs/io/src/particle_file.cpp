@@ -98,27 +98,8 @@ ParticleFile read_particle_file(const std::filesystem::path& path) {
   h5::Id file = h5::open_file(path, r);
   const hid_t root = file.get();
 
-  // Identity and version first: everything after depends on the layout they promise.
-  if (!h5::has_attr(root, "format"))
-    r.refuse("attribute 'format'", "missing: not a sphworks particle file",
-             "give a particle file written by sph-mesh2particles, sph-wall or sph-solve");
-  const std::string format = h5::read_string_attr(root, "format", r, "");
-  if (format != kFormat)
-    r.refuse("attribute 'format'", "is '" + format + "', expected '" + kFormat + "'",
-             "give a particle file (this is not one)");
-  const auto major = h5::read_int_attr(root, "format_version_major", r, "");
-  const auto minor = h5::read_int_attr(root, "format_version_minor", r, "");
-  const std::string version = std::to_string(major) + "." + std::to_string(minor);
-  const std::string ours = std::to_string(kParticleFormatMajor) + ".x";
-  if (major > kParticleFormatMajor)
-    r.refuse("attribute 'format_version_major'",
-             "written by a newer sphworks (format " + version + ", this build reads " + ours + ")",
-             "upgrade sphworks");
-  if (major < kParticleFormatMajor)
-    r.refuse("attribute 'format_version_major'",
-             "written by an older sphworks (format " + version + ", this build reads " + ours + ")",
-             "regenerate the file with this version");
-  // A newer minor only adds datasets or attributes, which this reader ignores.
+  h5::check_format(root, r, kFormat, kParticleFormatMajor, "particle file",
+                   "sph-mesh2particles, sph-wall or sph-solve");
 
   ParticleFile out;
   ParticleMetadata& m = out.meta;

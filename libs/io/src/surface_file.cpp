@@ -117,25 +117,7 @@ SurfaceSet read_surface_file(const std::filesystem::path& path) {
   h5::Id file = h5::open_file(path, r);
   const hid_t root = file.get();
 
-  if (!h5::has_attr(root, "format"))
-    r.refuse("attribute 'format'", "missing: not a sphworks surface file",
-             "give a surface file written by sph-mesh2particles");
-  const std::string format = h5::read_string_attr(root, "format", r, "");
-  if (format != kFormat)
-    r.refuse("attribute 'format'", "is '" + format + "', expected '" + kFormat + "'",
-             "give a surface file (this is not one)");
-  const auto major = h5::read_int_attr(root, "format_version_major", r, "");
-  const auto minor = h5::read_int_attr(root, "format_version_minor", r, "");
-  const std::string version = std::to_string(major) + "." + std::to_string(minor);
-  const std::string ours = std::to_string(kSurfaceFormatMajor) + ".x";
-  if (major > kSurfaceFormatMajor)
-    r.refuse("attribute 'format_version_major'",
-             "written by a newer sphworks (format " + version + ", this build reads " + ours + ")",
-             "upgrade sphworks");
-  if (major < kSurfaceFormatMajor)
-    r.refuse("attribute 'format_version_major'",
-             "written by an older sphworks (format " + version + ", this build reads " + ours + ")",
-             "regenerate the file with this version");
+  h5::check_format(root, r, kFormat, kSurfaceFormatMajor, "surface file", "sph-mesh2particles");
 
   SurfaceSet s;
   s.dr = h5::read_double_attr(root, "dr", r, "");

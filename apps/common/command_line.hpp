@@ -1,0 +1,44 @@
+#pragma once
+// Command-line handling shared by the executables: the common flags (--quiet, --version) and
+// the mapping of CLI11's outcomes onto sphworks' exit codes.
+#include "sphworks/core/error.hpp"
+#include "sphworks/core/version.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <optional>
+#include <string>
+
+namespace sphworks::apps {
+
+struct CommonFlags {
+  bool quiet = false;
+  bool version = false;
+};
+
+inline void add_common_flags(CLI::App& app, CommonFlags& f) {
+  app.add_flag("--quiet,-q", f.quiet, "print warnings and errors only");
+  app.add_flag("--version", f.version, "print the version and exit");
+}
+
+/// Parses; returns an exit code when the program should stop now (help, version, bad usage).
+inline std::optional<int> parse_command_line(CLI::App& app, const CommonFlags& f, int argc,
+                                             char** argv) {
+  const std::string name = app.get_name();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << name << ": " << e.what() << " (try --help)\n";
+    return kExitInput;
+  }
+  if (f.version) {
+    std::cout << name << " " << version() << " (" << revision() << ")\n";
+    return kExitOk;
+  }
+  return std::nullopt;
+}
+
+}  // namespace sphworks::apps
