@@ -7,6 +7,7 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -60,13 +61,28 @@ void check_binary_stl_size(const std::filesystem::path& file) {
 }
 
 // assimp 5.2's PLY parser loops forever on some malformed headers (an element count that is
-// not a number, a header without end_header). The header is small and line-based, so its
-// shape is checked here before assimp sees the file; everything else is assimp's to judge.
+// not a number, a header without end_header) and reads past the end of a truncated binary
+// body. The header is small and line-based, so its shape is checked here before assimp sees
+// the file, and a binary body shorter than the header's elements need is refused; everything
+// else is assimp's to judge.
+std::size_t ply_type_size(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
+      t == "float32")
+    return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+
 void check_ply_header(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   std::string line;
   std::size_t bytes = 0;
-  bool first = true;
+  bool first = true, binary = false, sizes_known = true;
+  // Smallest body the declared elements need: fixed properties, and lists of at least 3
+  // items (a face is a polygon).
+  std::uintmax_t body_min = 0, element_count = 0;
   auto bad = [&](const std::string& what) {
     return InputError(input_message(file.string(), "", "corrupt PLY header: " + what,
                                     "export the PLY again"));
@@ -79,14 +95,44 @@ void check_ply_header(const std::filesystem::path& file) {
       first = false;
       continue;
     }
-    if (line == "end_header") return;
-    if (line.rfind("element", 0) == 0) {
-      std::istringstream words(line);
-      std::string kw, name, count;
-      words >> kw >> name >> count;
+    std::istringstream words(line);
+    std::string kw;
+    words >> kw;
+    if (kw == "end_header") {
+      const auto size = std::filesystem::file_size(file);
+      if (binary && sizes_known && size < bytes + body_min)
+        throw InputError(input_message(
+            file.string(), "",
+            "truncated binary PLY: the header's elements need at least " +
+                std::to_string(bytes + body_min) + " bytes, the file has " + std::to_string(size),
+            "export the PLY again (a copy may have been cut short)"));
+      return;
+    }
+    if (kw == "format") {
+      std::string f;
+      words >> f;
+      binary = f.rfind("binary", 0) == 0;
+    } else if (kw == "element") {
+      std::string name, count;
+      words >> name >> count;
       if (count.empty() || !std::all_of(count.begin(), count.end(),
                                         [](unsigned char c) { return std::isdigit(c); }))
         throw bad("'" + line + "' has no element count");
+      element_count = std::stoull(count);
+    } else if (kw == "property") {
+      std::string type;
+      words >> type;
+      if (type == "list") {
+        std::string count_type, item_type;
+        words >> count_type >> item_type;
+        const auto c = ply_type_size(count_type), i = ply_type_size(item_type);
+        sizes_known = sizes_known && c && i;
+        body_min += element_count * (c + 3 * i);
+      } else {
+        const auto t = ply_type_size(type);
+        sizes_known = sizes_known && t;
+        body_min += element_count * t;
+      }
     }
   }
   if (!first) throw bad("no end_header line");

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -236,6 +237,34 @@ TEST(MeshImport, TruncatedBinaryStlIsRefused) {
   }
   sphworks::test::write_text(dir / "tiny.stl", "abc");
   EXPECT_TRUE(has(error_of(dir / "tiny.stl"), "too short"));
+}
+
+TEST(MeshImport, BinaryPlyReadsAndATruncatedOneIsRefused) {
+  const auto dir = sphworks::test::scratch_dir();
+  const TriangleMesh m = house();
+  // A binary little-endian PLY written here byte by byte: float32 vertices, uchar + int32 faces.
+  std::string body;
+  auto put = [&body](const auto& v) { body.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  for (const auto& v : m.vertices) {
+    put(static_cast<float>(v.x()));
+    put(static_cast<float>(v.y()));
+    put(static_cast<float>(v.z()));
+  }
+  for (const auto& t : m.triangles) {
+    put(static_cast<std::uint8_t>(3));
+    for (int k = 0; k < 3; ++k) put(static_cast<std::int32_t>(t[k]));
+  }
+  const std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex " +
+                             std::to_string(m.num_vertices()) +
+                             "\nproperty float x\nproperty float y\nproperty float z\n"
+                             "element face " + std::to_string(m.num_triangles()) +
+                             "\nproperty list uchar int vertex_indices\nend_header\n";
+  sphworks::test::write_text(dir / "house.ply", header + body);
+  EXPECT_EQ(read_mesh(dir / "house.ply").num_triangles(), m.num_triangles());
+  // Cut in the middle of the faces: refused before assimp reads past the end.
+  sphworks::test::write_text(dir / "cut.ply", header + body.substr(0, body.size() - 40));
+  const std::string e = error_of(dir / "cut.ply");
+  EXPECT_TRUE(has(e, "truncated binary PLY")) << e;
 }
 
 TEST(MeshImport, NoTrianglesAndNonFiniteVertices) {
