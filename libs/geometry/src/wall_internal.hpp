@@ -50,8 +50,12 @@ struct PlanarPatch {
   std::vector<std::uint32_t> triangles;
   PatchFrame frame;
   std::vector<Sample> samples;
-  /// Extension nodes: lattice nodes outside the patch within `reach` of it (fill candidates).
+  /// Extension nodes: lattice nodes outside the patch within `reach` of it (fill candidates),
+  /// and the in-plane area each stands for: the part of its cell outside the patch plus the
+  /// outside parts of the cells of the nearest inside nodes, so that patch and extension
+  /// areas tile the plane near the patch (what keeps wedge fill volumes exact off-lattice).
   std::vector<Vec3> extension;
+  std::vector<double> extension_area;
 };
 
 struct SurfaceAnalysis {

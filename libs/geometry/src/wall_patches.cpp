@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <utility>
 
@@ -140,6 +141,9 @@ bool sample_patch(const WeldedMesh& m, PlanarPatch& patch, const AnalysisOptions
   for (const auto& [k, n] : nodes)
     if (n.inside) in_keys.push_back(k);
   if (in_keys.size() < 2) return false;
+  // Cell areas inside the patch before the orphan transfer: the extension areas need them.
+  std::map<std::pair<std::int64_t, std::int64_t>, double> inside_area;
+  for (const auto& [k, n] : nodes) inside_area[k] = n.area;
   // Orphan cells (area but the node outside): give the area to the nearest inside node.
   for (auto& [k, n] : nodes) {
     if (n.inside || n.area <= 0) continue;
@@ -178,6 +182,8 @@ bool sample_patch(const WeldedMesh& m, PlanarPatch& patch, const AnalysisOptions
   // Extension nodes: the lattice continued past the borders, within reach of the patch.
   if (o.extension_reach > 0) {
     const auto M = static_cast<std::int64_t>(std::ceil(o.extension_reach / std::min(f.su, f.sv))) + 1;
+    const double cell = f.su * f.sv;
+    std::map<std::pair<std::int64_t, std::int64_t>, std::size_t> ext_index;
     const auto i0 = static_cast<std::int64_t>(std::floor((lo.x() - f.ou) / f.su)) - M;
     const auto i1 = static_cast<std::int64_t>(std::floor((hi.x() - f.ou) / f.su)) + M;
     const auto j0 = static_cast<std::int64_t>(std::floor((lo.y() - f.ov) / f.sv)) - M;
@@ -189,8 +195,29 @@ bool sample_patch(const WeldedMesh& m, PlanarPatch& patch, const AnalysisOptions
         const P2 c(f.ou + (i + 0.5) * f.su, f.ov + (j + 0.5) * f.sv);
         double d = 1e300;
         for (const auto& [a, b] : border) d = std::min(d, point_segment_distance(c, a, b));
-        if (d <= o.extension_reach) patch.extension.push_back(f.node(i, j));
+        if (d > o.extension_reach) continue;
+        auto a = inside_area.find({i, j});
+        ext_index[{i, j}] = patch.extension.size();
+        patch.extension.push_back(f.node(i, j));
+        patch.extension_area.push_back(cell - (a == inside_area.end() ? 0.0 : a->second));
       }
+    // Inside nodes whose cell sticks out of the patch (off-lattice borders): the outside part
+    // goes to the nearest extension node, mirroring the orphan transfer above.
+    for (const auto& key : in_keys) {
+      const double out = cell - inside_area[key];
+      if (out <= 1e-12 * cell) continue;
+      double best = 1e300;
+      std::size_t target = SIZE_MAX;
+      for (int ring = 1; ring <= 2 && target == SIZE_MAX; ++ring)
+        for (auto i = key.first - ring; i <= key.first + ring; ++i)
+          for (auto j = key.second - ring; j <= key.second + ring; ++j) {
+            auto it = ext_index.find({i, j});
+            if (it == ext_index.end()) continue;
+            const double d = std::hypot((i - key.first) * f.su, (j - key.second) * f.sv);
+            if (d < best) best = d, target = it->second;
+          }
+      if (target != SIZE_MAX) patch.extension_area[target] += out;
+    }
   }
   return true;
 }

@@ -53,6 +53,7 @@ struct PatchIndex {
   std::vector<int> of_triangle;
   std::vector<std::vector<int>> at_vertex;
   std::vector<Vec3> normal;
+  std::vector<wall::PatchFrame> frame;
 };
 
 PatchIndex index_patches(const wall::WeldedMesh& m, const wall::SurfaceAnalysis& an) {
@@ -62,6 +63,7 @@ PatchIndex index_patches(const wall::WeldedMesh& m, const wall::SurfaceAnalysis&
     for (auto t : r) x.of_triangle[t] = kCurved;
   for (std::size_t p = 0; p < an.planar.size(); ++p) {
     x.normal.push_back(an.planar[p].frame.n);
+    x.frame.push_back(an.planar[p].frame);
     for (auto t : an.planar[p].triangles) x.of_triangle[t] = static_cast<int>(p);
   }
   x.at_vertex.resize(m.vertices.size());
@@ -73,10 +75,28 @@ PatchIndex index_patches(const wall::WeldedMesh& m, const wall::SurfaceAnalysis&
   return x;
 }
 
+// How badly patch F's lattice, continued past the edge it shares with the perpendicular patch
+// G, fits the wedge: its first row beyond G's plane sits a fraction g in (0, 1] of a cell
+// beyond it; |g - 1/2| is 0 when the row lands at the cell centre (on-lattice faces) and
+// approaches 1/2 when it nearly touches G's wall particles (they would merge) or leaves a
+// gap. 0 when F's lattice rows do not run parallel to the edge (no preference).
+double continuation_misfit(const wall::PatchFrame& F, const Vec3& n_g, const Vec3& on_edge) {
+  double s;
+  if (std::abs(F.u.dot(n_g)) > 1 - 1e-9) s = F.su;
+  else if (std::abs(F.v.dot(n_g)) > 1 - 1e-9) s = F.sv;
+  else return 0;
+  const double t = (F.node(0, 0) - on_edge).dot(-n_g);
+  double g = (t - s * std::floor(t / s)) / s;
+  if (g < 1e-9) g = 1;
+  return std::abs(g - 0.5);
+}
+
 // The patch that owns the fill around a point's nearest feature when that feature is an edge
 // or vertex where two or three planar patches meet at right angles (patches on periodic faces
-// do not count): the lowest patch index, so the choice depends on the surface alone. -1 when
-// the feature is a face, touches a curved region, or the angles are not right.
+// do not count): the one whose continued lattice fits the wedge best (continuation_misfit,
+// summed over the other patches there), ties to the lowest patch index, so the choice
+// depends on the surface alone. -1 when the feature is a face, touches a curved region, or
+// the angles are not right.
 int wedge_owner(const wall::WeldedMesh& m, const PatchIndex& x, const wall::SurfacePoint& c) {
   std::vector<int> at;
   if (c.feature == 1) {
@@ -97,7 +117,16 @@ int wedge_owner(const wall::WeldedMesh& m, const PatchIndex& x, const wall::Surf
   for (std::size_t i = 0; i < at.size(); ++i)
     for (std::size_t j = i + 1; j < at.size(); ++j)
       if (std::abs(x.normal[at[i]].dot(x.normal[at[j]])) > 1e-9) return -1;
-  return at.front();
+  const Vec3& q = m.vertices[c.a];
+  int best = -1;
+  double best_misfit = 1e300;
+  for (int f : at) {
+    double misfit = 0;
+    for (int g : at)
+      if (g != f) misfit += continuation_misfit(x.frame[f], x.normal[g], q);
+    if (misfit < best_misfit - 1e-9) best = f, best_misfit = misfit;
+  }
+  return best;
 }
 
 void check_side(const io::SurfaceBody& b, const WallBodySpec& s) {
@@ -138,7 +167,7 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
     wall::WeldedMesh mesh;
     std::unique_ptr<wall::SurfaceQuery> query;
     std::vector<std::pair<Vec3, Vec3>> extension;  // (node, patch normal)
-    std::vector<std::pair<double, double>> ext_cell;
+    std::vector<double> ext_area;                   // in-plane area of each extension node
     std::vector<int> ext_patch;                     // planar patch of each extension node
     PatchIndex patches;
     double D = 0;
@@ -173,7 +202,7 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
     }
     w.query = std::make_unique<wall::SurfaceQuery>(w.mesh);
     wall::AnalysisOptions ao{dr, opt.lattice_origin, opt.periodic_axes, opt.domain_min, opt.domain_max,
-                             w.N > 0 ? w.N * w.D + 0.5 * w.D : 0.0};
+                             w.N > 0 ? (w.N + 1.0) * w.D : 0.0};
     auto an = wall::analyse_and_sample_planar(w.mesh, ao);
     br.planar_patches = an.planar.size();
     br.curved_regions = an.curved_regions.size();
@@ -183,9 +212,9 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
     for (std::size_t pi = 0; pi < an.planar.size(); ++pi) {
       const auto& p = an.planar[pi];
       samples.insert(samples.end(), p.samples.begin(), p.samples.end());
-      for (const auto& e : p.extension) {
-        w.extension.push_back({e, p.frame.n});
-        w.ext_cell.push_back({p.frame.su, p.frame.sv});
+      for (std::size_t e = 0; e < p.extension.size(); ++e) {
+        w.extension.push_back({p.extension[e], p.frame.n});
+        w.ext_area.push_back(p.extension_area[e]);
         w.ext_patch.push_back(static_cast<int>(pi));
       }
     }
@@ -290,8 +319,10 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
       for (int k = 0; k <= w.N; ++k) {
         const Vec3 raw = w.extension[e].first - (k * w.D) * w.extension[e].second;
         const auto c = w.query->classify(raw);
-        if (c.on_border || !c.behind || c.distance > w.N * w.D + 0.5 * w.D) continue;
-        const double cell = w.ext_cell[e].first * w.ext_cell[e].second;
+        // Wedges keep nodes to (N + 1) D from the edge, half a cell past the layers' reach, so
+        // the round boundary of the wedge leaves no hole at the depth of the last layer.
+        if (c.on_border || !c.behind || c.distance > (w.N + 1.0) * w.D * (1 + 1e-9)) continue;
+        const double cell = w.ext_area[e];
         Particle f;
         f.raw = raw;
         f.pos = wrapper.wrap(raw);
@@ -299,6 +330,7 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
         f.layer = -1;
         const int owner = wedge_owner(w.mesh, w.patches, c);
         if (owner < 0) {  // not a right-angle wedge or corner: greedy pass
+          if (c.distance > (w.N + 0.5) * w.D * (1 + 1e-9)) continue;
           f.volume = cell * w.D;
           fallback[s].push_back(f);
           continue;

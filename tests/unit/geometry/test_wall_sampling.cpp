@@ -259,7 +259,11 @@ TEST(WallSampling, SphericLargestHole) {
   std::printf("largest hole: faces %.3f dr; overall (edges, corners) %.3f dr at (%.4f, %.4f, %.4f)\n",
               worst_face / kDr, worst / kDr, worst_at.x(), worst_at.y(), worst_at.z());
   EXPECT_LE(worst_face, 0.75 * kDr);
-  EXPECT_LE(worst, 1.0 * kDr);  // measured 0.94 dr: the edge fill is not yet at 0.75 dr
+  // Measured 0.831 dr (was 0.94 dr before the right-angle wedge fill). Not 0.75 dr: the
+  // wedge grid, like the face layers, is simple cubic, whose cube-centre holes are
+  // sqrt(3)/2 = 0.866 dr; on a face the integer-depth centres used here miss them, but the
+  // offset cylinders around an edge pass close to them (docs/walls.md).
+  EXPECT_LE(worst, 0.85 * kDr);
 }
 
 namespace {
@@ -278,7 +282,7 @@ const std::vector<Preset> kPresets{{sph::KernelName::Quartic, 1.5, true},
 // With assert_band false the values are only printed (measured, recorded in docs/walls.md).
 void check_completeness(const std::vector<Vec3>& pos, const std::vector<double>& vol,
                         const std::vector<Vec3>& points, double dr, double period, const char* what,
-                        bool assert_band) {
+                        bool assert_band, double lo = 0.97, double hi = 1.03) {
   Bins bins(pos, 3.75 * dr, period);
   for (const auto& p : kPresets) {
     sph::with_kernel(p.k, p.alpha * dr, [&](const auto& k) {
@@ -295,8 +299,8 @@ void check_completeness(const std::vector<Vec3>& pos, const std::vector<double>&
       std::printf("completeness %s %s alpha=%.3f: min %.4f max %.4f (%zu points)\n", what,
                   std::string(sph::kernel_name(p.k)).c_str(), p.alpha, mn, mx, points.size());
       if (assert_band && p.band_met) {
-        EXPECT_GE(mn, 0.97) << sph::kernel_name(p.k) << " " << p.alpha;
-        EXPECT_LE(mx, 1.03) << sph::kernel_name(p.k) << " " << p.alpha;
+        EXPECT_GE(mn, lo) << what << " " << sph::kernel_name(p.k) << " " << p.alpha;
+        EXPECT_LE(mx, hi) << what << " " << sph::kernel_name(p.k) << " " << p.alpha;
       }
     });
   }
@@ -319,34 +323,71 @@ TEST(WallSampling, SphericKernelCompleteness) {
         if (box_distance(p, kBoxLo, kBoxHi) <= c) continue;
         pos.push_back(p), vol.push_back(kDr * kDr * kDr);
       }
-  // Points in the fluid within one support (3.75 dr) of a wall, at least 0.25 dr from it;
-  // half of them near the box's edges and corners and the tank's bottom edges and corners.
+  // Points in the fluid within one support S of a wall and at least 0.25 dr from every wall,
+  // sorted into regions. The tank's floor z = 0, side y = 0 and end x = 3.22 lie on the fluid
+  // lattice's cell faces (first fluid node half a cell away); its end x = 0 and side y = 1 do
+  // not (nodes 0.32 dr and 0.77 dr away), nor do the box's faces (0.3..1.3 dr, the top 1.1 dr
+  // once the 0.25 dr clearance drops the node 0.11 dr above it): there the fluid set itself
+  // has a gap or an excess next to the wall that no wall sampling can cancel (stage 1 owns
+  // it). Asserted: the on-lattice tank regions; measured (docs/walls.md): the others.
+  const double S = 3.75 * kDr;
+  enum Region { TankFace, TankEdge, TankCorner, TankOff, BoxFace, BoxEdge, BoxCorner, BoxOnFloor, kRegions };
+  const char* names[kRegions] = {"tank faces (on lattice)", "tank concave edges (on lattice)",
+                                 "tank concave corner (3.22,0,0)", "tank off-lattice faces/edges (x=0, y=1)",
+                                 "box faces", "box convex edges", "box convex corners",
+                                 "box-floor concave edges (two bodies)"};
+  const bool asserted[kRegions] = {true, true, true, false, false, false, false, false};
+  std::vector<Vec3> pts[kRegions];
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> U(0, 1);
-  std::vector<Vec3> pts;
-  const double S = 3.75 * kDr;
-  while (pts.size() < 6000) {
+  auto classify = [&](const Vec3& x) -> int {
+    const double d[5] = {x.x(), 3.22 - x.x(), x.y(), 1 - x.y(), x.z()};  // x0 x1 y0 y1 z0
+    const double db = box_distance(x, kBoxLo, kBoxHi);
+    double dmin = db;
+    for (double v : d) dmin = std::min(dmin, v);
+    if (dmin < c || dmin > S || x.z() > 0.6) return -1;
+    int near = 0;
+    bool off = false;
+    for (int f = 0; f < 5; ++f)
+      if (d[f] <= S) ++near, off = off || f == 0 || f == 3;
+    if (db <= S) {
+      if (near > 1 || (near == 1 && d[4] > S)) return -1;  // mixed with tank side walls
+      if (near == 1) return BoxOnFloor;
+      int outside = 0;
+      for (int a = 0; a < 3; ++a) outside += x[a] < kBoxLo[a] || x[a] > kBoxHi[a];
+      return outside == 1 ? BoxFace : outside == 2 ? BoxEdge : BoxCorner;
+    }
+    if (off) return TankOff;
+    return near == 1 ? TankFace : near == 2 ? TankEdge : TankCorner;
+  };
+  const std::size_t want = 1200;
+  for (int n = 0; n < 400000; ++n) {
     Vec3 x;
-    if (pts.size() % 2) {
-      const bool box = U(rng) < 0.5;
-      const Vec3 lo = box ? kBoxLo : Vec3::Zero(), hi = box ? kBoxHi : kTankHi;
-      x = Vec3(U(rng) < 0.5 ? lo.x() : hi.x(), U(rng) < 0.5 ? lo.y() : hi.y(), U(rng) < 0.5 ? lo.z() : hi.z());
-      x += S * Vec3(2 * U(rng) - 1, 2 * U(rng) - 1, 2 * U(rng) - 1);
-      if (U(rng) < 0.3) x[static_cast<int>(U(rng) * 3)] = (box ? kBoxLo : Vec3::Zero())[0] + U(rng) * 0.5;
+    const double u = U(rng);
+    if (u < 0.25) {  // near a tank corner or bottom/vertical edge
+      const Vec3 corner(U(rng) < 0.5 ? 0.0 : 3.22, U(rng) < 0.5 ? 0.0 : 1.0, 0.0);
+      x = corner + Vec3((corner.x() > 0 ? -1 : 1) * S * U(rng), (corner.y() > 0 ? -1 : 1) * S * U(rng), S * U(rng));
+      const int free_axis = static_cast<int>(U(rng) * 4);  // 3: stay at the corner
+      if (free_axis == 0) x.x() = 3.22 * U(rng);
+      if (free_axis == 1) x.y() = U(rng);
+      if (free_axis == 2) x.z() = 0.6 * U(rng);
+    } else if (u < 0.6) {  // near the box: its faces, edges and corners
+      x = Vec3(kBoxLo.x() - S + (kBoxHi.x() - kBoxLo.x() + 2 * S) * U(rng),
+               kBoxLo.y() - S + (kBoxHi.y() - kBoxLo.y() + 2 * S) * U(rng), (kBoxHi.z() + S) * U(rng));
+      if (U(rng) < 0.5) x.z() = kBoxHi.z() + S * U(rng);
     } else {
       x = Vec3(3.22 * U(rng), U(rng), 0.6 * U(rng));
     }
-    if (x.z() > 0.6) continue;
-    const double dt = -box_distance(x, Vec3::Zero(), kTankHi + Vec3(0, 0, 1));  // inside: > 0
-    const double db = box_distance(x, kBoxLo, kBoxHi);
-    const double d = std::min(dt, db);
-    if (d < c || d > S) continue;
-    pts.push_back(x);
+    const int r = classify(x);
+    if (r >= 0 && pts[r].size() < want) pts[r].push_back(x);
   }
-  // Measured only: the SPHERIC box and the tank's x = 0 end do not lie on the fluid lattice's
-  // cell faces, so the fluid's first layer sits 0.25..1.25 dr from them (a fluid-side gap that
-  // walls cannot close), and the edge fill is not yet good enough (docs/walls.md).
-  check_completeness(pos, vol, pts, kDr, 0, "spheric (measured)", false);
+  for (int r = 0; r < kRegions; ++r) {
+    ASSERT_GE(pts[r].size(), 200u) << names[r];
+    // The concave corner: measured max 1.035 (quartic 1.5), 1.033 (cubic 1.732), 1.025
+    // (Wendland 2): the end correction is one-dimensional and the three faces' second-order
+    // cross terms add up there; asserted at the measured level, not at 1.03.
+    check_completeness(pos, vol, pts[r], kDr, 0, names[r], asserted[r], 0.97, r == TankCorner ? 1.04 : 1.03);
+  }
 }
 
 TEST(WallSampling, PeriodicChannelIsContinuousAcrossTheSeam) {
@@ -397,7 +438,7 @@ TEST(WallSampling, PeriodicChannelIsContinuousAcrossTheSeam) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> U(0, 1);
   // Points near the seam and within one support of a wall; "face" points are farther than one
-  // support from the channel's edges (asserted), "edge" points nearer (measured only).
+  // support from the channel's edges, "edge" points nearer (the right-angle wedge fill).
   std::vector<Vec3> face_pts, edge_pts;
   const double S = 3.75 * dr;
   while (face_pts.size() < 2000 || edge_pts.size() < 2000) {
@@ -407,7 +448,7 @@ TEST(WallSampling, PeriodicChannelIsContinuousAcrossTheSeam) {
     (std::max(dy, dz) > S ? face_pts : edge_pts).push_back(x);
   }
   check_completeness(pos, vol, face_pts, dr, L, "periodic channel seam, faces", true);
-  check_completeness(pos, vol, edge_pts, dr, L, "periodic channel seam, edges (measured)", false);
+  check_completeness(pos, vol, edge_pts, dr, L, "periodic channel seam, edges", true);
 }
 
 TEST(WallSampling, DemTerrainOneLayerAtTwoDr) {
