@@ -5,3 +5,17 @@ add_executable(bench_classify bench_classify.cpp)
 target_link_libraries(bench_classify PRIVATE sphworks::geometry sphworks::options)
 add_test(NAME bench_classify COMMAND bench_classify)
 set_tests_properties(bench_classify PROPERTIES LABELS bench TIMEOUT 1800)
+
+# Wall particles generated per second (sphworks::geometry::generate_walls, 1M-triangle surfaces).
+add_executable(bench_walls bench_walls.cpp)
+target_link_libraries(bench_walls PRIVATE sphworks::geometry sphworks::options)
+add_test(NAME bench_walls COMMAND bench_walls)
+set_tests_properties(bench_walls PROPERTIES LABELS bench TIMEOUT 1800)
+
+# Neighbour search and pair loop (sphworks::spatial) on a pure-fluid block: rebuild time, pairs/s,
+# and the WCSPH two-term floor in particle-steps/s, 1 and 2 threads. sphworks::sph for the kernels
+# (the bench only; the spatial library does not link it).
+add_executable(bench_neighbours bench_neighbours.cpp)
+target_link_libraries(bench_neighbours PRIVATE sphworks::spatial sphworks::sph sphworks::options)
+add_test(NAME bench_neighbours COMMAND bench_neighbours)
+set_tests_properties(bench_neighbours PROPERTIES LABELS bench TIMEOUT 1800)
