@@ -194,7 +194,6 @@ std::string wall_summary_text(const WallStageResult& r, const io::SurfaceSet& su
     s << "  " << b.name << ": " << b.wall << " wall + " << b.fictitious << " fictitious ("
       << b.fill << " of them edge/corner fill), " << b.merged << " merged, " << b.trimmed
       << " trimmed\n";
-    for (const auto& w : b.warnings) s << "    warning: " << w << "\n";
     wall += b.wall;
     fict += b.fictitious;
     fill += b.fill;
