@@ -1,0 +1,146 @@
+#pragma once
+// Cell list of the neighbour search (design §3 `spatial`, §5 "a cell list rebuilt each step",
+// §5b canonical order; docs/neighbours.md).
+//
+// Terms.
+//   box        an axis-aligned box [lo, hi] with, per world axis, periodic or not; the period of a
+//              periodic axis is the box length L on that axis.
+//   cell edge  L_k / n_k on world axis k, with n_k the largest count whose edge is >= the
+//              requested minimum edge (the interaction radius, i.e. the kernel support; up to
+//              a relative round-off tolerance, see max_radius()). A
+//              periodic axis needs n_k >= 3, so that the 27 cells around any cell are distinct
+//              and a pair closer than the radius has exactly one periodic image in reach.
+//   grid axes  the world axes reordered as g0 (fastest), g1, g2 (slowest): g2 is the world axis
+//              with the most cells (ties: the later of x, y, z), g0 and g1 the two others in
+//              x, y, z order. Linear cell index c = i0 + n0 (i1 + n1 i2). Putting the longest
+//              axis slowest gives the parallel pair loop the most slabs (pair_loop.hpp).
+//   canonical  particles sorted by (cell, then id) — unique when ids are unique, so the storage
+//   order      order after a rebuild depends only on positions and ids, never on the previous
+//              order or the thread count (design §5b).
+//
+// Use, each step:
+//     wrap_periodic(grid, ps.position);          // periodic axes: positions back into the box
+//     grid.build(ps.position, ps.id);            // cells, canonical order, CSR cell_start
+//     if (!grid.outside().empty()) { ... }       // non-periodic axes: caller's policy (open/stop)
+//     ps.permute(grid.order());                  // storage now cell-sorted (outside ones dropped)
+// or sort_particles(grid, ps) for the whole sequence. After the permute, the particles of cell c
+// are the storage range [cell_start()[c], cell_start()[c+1]).
+#include "sphworks/core/particle_set.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace sphworks::spatial {
+
+/// The domain box of a cell grid.
+struct Box {
+  Vec3 lo = Vec3::Zero();
+  Vec3 hi = Vec3::Zero();
+  std::array<bool, 3> periodic{false, false, false};  ///< per world axis x, y, z
+};
+
+class CellGrid {
+ public:
+  using Index = std::uint32_t;  ///< cell and particle indices inside the grid (< 2^32 - 1)
+
+  /// Builds the geometry of the grid. Throws sphworks::Error if the box is empty or not finite,
+  /// min_edge is not positive, a periodic axis would hold fewer than 3 cells, or the cell count
+  /// exceeds 2^32 - 2.
+  CellGrid(const Box& box, double min_edge);
+
+  const Box& box() const { return box_; }
+  /// Period (box length) on world axis k.
+  double length(int k) const { return length_[k]; }
+  /// Cells on world axis k, and their edge.
+  int cells(int k) const { return cells_world_[k]; }
+  double edge(int k) const { return edge_[k]; }
+  /// Smallest cell edge.
+  double min_edge() const { return min_edge_; }
+  /// The largest radius the pair loops accept: the smallest edge, or the requested minimum edge
+  /// when round-off made an edge smaller than it by up to kEdgeTolerance (relative). With the
+  /// radius equal to the edge, a pair whose distance is within that tolerance of the radius
+  /// may be missed: kernels and their derivatives vanish there (to ~1e-36 of their peak).
+  double max_radius() const { return max_radius_; }
+  static constexpr double kEdgeTolerance = 1e-12;
+  std::size_t num_cells() const { return num_cells_; }
+
+  /// World axis of grid axis g (g = 0 fastest, 2 slowest), cells along it, periodicity.
+  int axis(int g) const { return axis_[g]; }
+  int n(int g) const { return n_[g]; }
+  bool periodic_g(int g) const { return box_.periodic[axis_[g]]; }
+  /// Linear index of the cell with grid coordinates (i0, i1, i2).
+  std::size_t linear(int i0, int i1, int i2) const {
+    return static_cast<std::size_t>(i0) +
+           static_cast<std::size_t>(n_[0]) * (static_cast<std::size_t>(i1) +
+                                              static_cast<std::size_t>(n_[1]) * i2);
+  }
+
+  /// Cell of a position inside the box (x == hi on a non-periodic axis is in the last cell);
+  /// kOutside when some coordinate is outside [lo, hi] on a non-periodic axis, outside
+  /// [lo, hi) on a periodic one, or not finite.
+  static constexpr Index kOutside = 0xffffffffu;
+  Index cell_of(const Vec3& x) const;
+
+  /// Sorts particles into cells. `pos` and `id` are the current storage (same length). Computes
+  /// order() (new index i <- old index order()[i], canonical (cell, id) order, outside particles
+  /// left out), outside() (old indices of particles outside the box on a non-periodic axis or
+  /// with a non-finite position, ascending) and cell_start() (CSR over the permuted storage,
+  /// size num_cells() + 1). Buffers are reused between calls: no allocation once sizes are
+  /// stable. Throws sphworks::Error if a finite position lies outside a periodic axis (call
+  /// wrap_periodic first) or there are 2^32 - 1 particles or more. Parallel (OpenMP) where it
+  /// pays; the result does not depend on the thread count.
+  void build(std::span<const Vec3> pos, std::span<const std::uint64_t> id);
+
+  std::span<const std::size_t> order() const { return order_; }
+  std::span<const std::size_t> outside() const { return outside_; }
+  std::span<const Index> cell_start() const { return cell_start_; }
+  /// Particles in the sorted storage (cell_start().back()).
+  std::size_t num_sorted() const { return cell_start_.empty() ? 0 : cell_start_.back(); }
+
+  /// Layer boundaries along grid axis 2 of the slabs of the parallel symmetric loop (size
+  /// slabs+1, from 0 to n(2)). One layer per slab; when g2 is periodic with an odd layer count
+  /// the last slab has two layers, so the slab count is even (pair_loop.hpp explains why).
+  std::span<const int> slab_layers() const { return slab_layers_; }
+
+ private:
+  Box box_;
+  std::array<double, 3> length_{}, edge_{}, inv_edge_{};
+  std::array<int, 3> cells_world_{};
+  std::array<int, 3> axis_{};  // grid axis -> world axis
+  std::array<int, 3> n_{};     // cells along grid axes
+  double min_edge_ = 0, max_radius_ = 0;
+  std::size_t num_cells_ = 0;
+  std::vector<int> slab_layers_;
+
+  // Buffers of build(), kept to avoid allocating each step.
+  std::vector<Index> cell_;  // cell of each particle in the old storage
+  std::vector<Index> cell_start_;
+  std::vector<Index> cursor_;
+  std::vector<std::size_t> order_;
+  std::vector<std::size_t> outside_;
+};
+
+/// Wraps positions into [lo, hi) on the periodic axes (x <- lo + (x - lo) mod L). Positions
+/// already inside are left bit-for-bit unchanged; non-finite ones are left alone (build()
+/// reports them). Returns the number of coordinates changed (a particle wrapped on two axes
+/// counts twice).
+std::size_t wrap_periodic(const CellGrid& grid, std::span<Vec3> pos);
+
+/// What sort_particles did.
+struct SortResult {
+  std::size_t wrapped = 0;                 ///< positions wrapped on periodic axes
+  std::vector<std::uint64_t> outside_ids;  ///< ids of particles outside the box (ascending index)
+  bool permuted = false;                   ///< storage is now cell-sorted
+};
+
+/// The whole rebuild on a particle set: wrap_periodic, build, then ps.permute(order). Particles
+/// outside the box on a non-periodic axis are listed in outside_ids; with remove_outside (the
+/// `open` face policy) they are deleted by the permute, otherwise (a `stop` policy, which wants
+/// the last good state) the set is left unpermuted and the caller stops. Ghost bookkeeping: the
+/// permuted set is all owned (ParticleSet::permute).
+SortResult sort_particles(CellGrid& grid, ParticleSet& ps, bool remove_outside);
+
+}  // namespace sphworks::spatial

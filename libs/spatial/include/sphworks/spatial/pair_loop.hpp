@@ -1,0 +1,309 @@
+#pragma once
+// The pair iteration of the solver (style.md lesson 7: one iteration routine, many small physics
+// functors; design §5 "pair sums use the a<->b symmetry (each pair once)"; docs/neighbours.md).
+//
+// All loops run over a CellGrid built on the current storage (cell_grid.hpp: grid.build then
+// ParticleSet::permute(grid.order())), and call a functor
+//     f(std::size_t a, std::size_t b, const Vec3& r_ab, double r2)
+// for neighbours closer than `radius` (r2 < radius^2, radius <= grid.max_radius()), where
+//     r_ab = (x_a - x_b) - s        componentwise, in this order of operations, with s the
+//                                   periodic shift (0 or +-L per periodic axis) that makes it the
+//                                   minimum image; the result is bit-identical to the textbook
+//                                   d = x_a - x_b; d -= L if d > L/2; d += L if d < -L/2,
+//     r2   = norm2(r_ab)             (x^2 + y^2 + z^2, in this order).
+// The functor is a template parameter: inlined, no std::function, no virtual call per pair.
+// No loop allocates memory. f must not throw (it may run inside an OpenMP region).
+//
+// Loops:
+//   for_each_pair           serial; every unordered pair once, a < b in storage order; cells in
+//                           linear order with the half stencil (own cell + 13 neighbours). Any
+//                           functor, including one with internal state.
+//   for_each_pair_parallel  the same pairs, on OpenMP threads, for symmetric accumulation into
+//                           per-particle arrays from both sides (f writes data of a and b only,
+//                           and reads no array that the pass writes). Race-free and
+//                           deterministic: see the guarantee below.
+//   for_each_neighbour      gather: for each particle a, every neighbour b != a (each pair seen
+//                           from both sides), on OpenMP threads; f writes data of a only. For
+//                           operators that are not symmetric (Shepard, normals, free surface).
+//   for_each_near           serial: the particles near an arbitrary point (probes).
+//
+// Guarantee of for_each_pair_parallel. The grid is cut into slabs along its slowest axis g2
+// (grid.slab_layers(): one cell layer each, the last one two layers when g2 is periodic with an
+// odd count, so the count is even). The half stencil of a cell in layer l reaches layers l and
+// l+1 only, so slab k writes particles of slabs k and k+1 (the last slab of a periodic g2 writes
+// slab 0). All even slabs run concurrently, then, after a barrier, all odd slabs: no two
+// concurrent slabs write the same particle, so there is no data race and no atomic. The slabs
+// depend on the grid only, each slab is processed serially in a fixed order, and the phases run
+// in a fixed order: each particle receives its contributions in one fixed sequence whatever the
+// thread count or schedule, so the results are bit-identical for 1, 2 or any number of threads
+// (tests/unit/spatial). They are not bit-identical to for_each_pair, which visits cells in
+// another order (equal to round-off).
+#include "sphworks/core/error.hpp"
+#include "sphworks/spatial/cell_grid.hpp"
+
+#include <omp.h>
+
+#include <cstddef>
+#include <span>
+#include <string>
+
+namespace sphworks::spatial {
+
+/// |d|^2 as every loop of this module computes it (x^2 + y^2 + z^2, in this order).
+inline double norm2(const Vec3& d) { return d.x() * d.x() + d.y() * d.y() + d.z() * d.z(); }
+
+namespace detail {
+
+/// A run of cells contiguous in the sorted storage that share one periodic shift.
+struct Range {
+  std::size_t begin, end;
+  Vec3 shift;    // subtracted from x_a - x_b
+  bool shifted;  // shift != 0
+  bool swap;     // the cells come before the own cell in storage: call f(b, a, -r, r2)
+};
+
+// Neighbour coordinate j = i + d along grid axis g, wrapped on a periodic axis (with the shift of
+// the image); false when it falls off a non-periodic axis.
+inline bool neighbour(const CellGrid& g, int gaxis, int i, int d, int& j, double& shift) {
+  j = i + d;
+  shift = 0;
+  const int n = g.n(gaxis);
+  if (j < 0) {
+    if (!g.periodic_g(gaxis)) return false;
+    j += n;
+    shift = -g.length(g.axis(gaxis));
+  } else if (j >= n) {
+    if (!g.periodic_g(gaxis)) return false;
+    j -= n;
+    shift = g.length(g.axis(gaxis));
+  }
+  return true;
+}
+
+// Appends the cells (i0 + d0, i1 + d1, i2 + d2), d0 = d0_lo..1, as ranges (contiguous cells with
+// the same shift merged). Returns the new count.
+inline int add_row(const CellGrid& g, std::span<const CellGrid::Index> cs, std::size_t own, int i0,
+                   int i1, int i2, int d0_lo, int d1, int d2, Range* out, int count) {
+  int j1, j2;
+  double s1, s2;
+  if (!neighbour(g, 1, i1, d1, j1, s1) || !neighbour(g, 2, i2, d2, j2, s2)) return count;
+  bool have_prev = false;
+  std::size_t prev_lin = 0;
+  double prev_s0 = 0;
+  for (int d0 = d0_lo; d0 <= 1; ++d0) {
+    int j0;
+    double s0;
+    if (!neighbour(g, 0, i0, d0, j0, s0)) continue;
+    const std::size_t lin = g.linear(j0, j1, j2);
+    if (have_prev && lin == prev_lin + 1 && s0 == prev_s0) {
+      out[count - 1].end = cs[lin + 1];
+    } else {
+      Range& r = out[count++];
+      r.begin = cs[lin];
+      r.end = cs[lin + 1];
+      r.shift = Vec3::Zero();
+      r.shift[g.axis(0)] = s0;
+      r.shift[g.axis(1)] = s1;
+      r.shift[g.axis(2)] = s2;
+      r.shifted = s0 != 0 || s1 != 0 || s2 != 0;
+      r.swap = lin < own;
+    }
+    have_prev = true;
+    prev_lin = lin;
+    prev_s0 = s0;
+  }
+  return count;
+}
+
+// The 13 cells of the half stencil of (i0, i1, i2): +1 along g0 in its own row, then the rows
+// (d1, d2) = (+1, 0), (-1, +1), (0, +1), (+1, +1) with d0 = -1..1 (the offsets that follow the
+// own cell in linear order). At most 13 ranges.
+inline int half_stencil(const CellGrid& g, std::span<const CellGrid::Index> cs, int i0, int i1,
+                        int i2, Range* out) {
+  const std::size_t own = g.linear(i0, i1, i2);
+  int n = add_row(g, cs, own, i0, i1, i2, 1, 0, 0, out, 0);
+  n = add_row(g, cs, own, i0, i1, i2, -1, 1, 0, out, n);
+  n = add_row(g, cs, own, i0, i1, i2, -1, -1, 1, out, n);
+  n = add_row(g, cs, own, i0, i1, i2, -1, 0, 1, out, n);
+  n = add_row(g, cs, own, i0, i1, i2, -1, 1, 1, out, n);
+  return n;
+}
+
+// All 27 cells around (i0, i1, i2), own included, rows in linear order. At most 27 ranges.
+inline int full_stencil(const CellGrid& g, std::span<const CellGrid::Index> cs, int i0, int i1,
+                        int i2, Range* out) {
+  const std::size_t own = g.linear(i0, i1, i2);
+  int n = 0;
+  for (int d2 = -1; d2 <= 1; ++d2)
+    for (int d1 = -1; d1 <= 1; ++d1) n = add_row(g, cs, own, i0, i1, i2, -1, d1, d2, out, n);
+  return n;
+}
+
+template <bool Swap, bool Shifted, class F>
+inline void pairs_in_range(const Vec3* pos, std::size_t a, const Vec3& xa, const Range& r,
+                           double R2, F& f) {
+  for (std::size_t b = r.begin; b < r.end; ++b) {
+    Vec3 d = xa - pos[b];
+    if constexpr (Shifted) d -= r.shift;
+    const double r2 = norm2(d);
+    if (r2 < R2) {
+      if constexpr (Swap)
+        f(b, a, Vec3(-d), r2);
+      else
+        f(a, b, d, r2);
+    }
+  }
+}
+
+// Every pair of cell (i0, i1, i2) with itself and with its half stencil, each pair once.
+template <class F>
+inline void half_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, const Vec3* pos,
+                      int i0, int i1, int i2, double R2, F& f) {
+  const std::size_t own = g.linear(i0, i1, i2);
+  const std::size_t a0 = cs[own], a1 = cs[own + 1];
+  if (a0 == a1) return;
+  Range ranges[13];
+  const int nr = half_stencil(g, cs, i0, i1, i2, ranges);
+  for (std::size_t a = a0; a < a1; ++a) {
+    const Vec3 xa = pos[a];
+    for (std::size_t b = a + 1; b < a1; ++b) {
+      const Vec3 d = xa - pos[b];
+      const double r2 = norm2(d);
+      if (r2 < R2) f(a, b, d, r2);
+    }
+    for (int k = 0; k < nr; ++k) {
+      const Range& r = ranges[k];
+      if (r.begin == r.end) continue;
+      if (r.swap) {
+        if (r.shifted) pairs_in_range<true, true>(pos, a, xa, r, R2, f);
+        else pairs_in_range<true, false>(pos, a, xa, r, R2, f);
+      } else {
+        if (r.shifted) pairs_in_range<false, true>(pos, a, xa, r, R2, f);
+        else pairs_in_range<false, false>(pos, a, xa, r, R2, f);
+      }
+    }
+  }
+}
+
+// Every neighbour b != a of each particle a of cell (i0, i1, i2).
+template <class F>
+inline void gather_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, const Vec3* pos,
+                        int i0, int i1, int i2, double R2, F& f) {
+  const std::size_t own = g.linear(i0, i1, i2);
+  const std::size_t a0 = cs[own], a1 = cs[own + 1];
+  if (a0 == a1) return;
+  Range ranges[27];
+  const int nr = full_stencil(g, cs, i0, i1, i2, ranges);
+  for (std::size_t a = a0; a < a1; ++a) {
+    const Vec3 xa = pos[a];
+    for (int k = 0; k < nr; ++k) {
+      const Range& r = ranges[k];
+      for (std::size_t b = r.begin; b < r.end; ++b) {
+        if (b == a) continue;
+        Vec3 d = xa - pos[b];
+        if (r.shifted) d -= r.shift;
+        const double r2 = norm2(d);
+        if (r2 < R2) f(a, b, d, r2);
+      }
+    }
+  }
+}
+
+inline void check_loop(const CellGrid& g, std::size_t npos, double radius, const char* who) {
+  if (!(radius > 0) || radius > g.max_radius())
+    throw Error(std::string(who) + ": radius " + std::to_string(radius) +
+                " must be positive and at most the grid's cell edge " +
+                std::to_string(g.max_radius()) + " (build the grid with a larger edge)");
+  if (g.cell_start().size() != g.num_cells() + 1 || npos != g.num_sorted())
+    throw Error(std::string(who) + ": " + std::to_string(npos) +
+                " positions but the grid was built for " + std::to_string(g.num_sorted()) +
+                " (build the grid and permute the particles first)");
+}
+
+inline int thread_count(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
+
+}  // namespace detail
+
+/// Serial: f(a, b, r_ab, r2) once per unordered pair with r2 < radius^2, a < b (storage order).
+template <class F>
+void for_each_pair(const CellGrid& g, std::span<const Vec3> pos, double radius, F&& f) {
+  detail::check_loop(g, pos.size(), radius, "for_each_pair");
+  const double R2 = radius * radius;
+  const auto cs = g.cell_start();
+  for (int i2 = 0; i2 < g.n(2); ++i2)
+    for (int i1 = 0; i1 < g.n(1); ++i1)
+      for (int i0 = 0; i0 < g.n(0); ++i0) detail::half_cell(g, cs, pos.data(), i0, i1, i2, R2, f);
+}
+
+/// Parallel, race-free and deterministic (bit-identical for any thread count; see the header
+/// comment): the pairs of for_each_pair, a < b, for symmetric accumulation into both a and b.
+/// threads <= 0: OpenMP's default (omp_get_max_threads()).
+template <class F>
+void for_each_pair_parallel(const CellGrid& g, std::span<const Vec3> pos, double radius, F&& f,
+                            int threads = 0) {
+  detail::check_loop(g, pos.size(), radius, "for_each_pair_parallel");
+  const double R2 = radius * radius;
+  const auto cs = g.cell_start();
+  const auto layers = g.slab_layers();
+  const int S = static_cast<int>(layers.size()) - 1;
+  const Vec3* x = pos.data();
+#pragma omp parallel num_threads(detail::thread_count(threads))
+  for (int phase = 0; phase < 2; ++phase) {
+    // Round-robin slabs (static, 1): balances a fluid that fills only part of the box. The
+    // result does not depend on the schedule; the implicit barrier separates the phases.
+#pragma omp for schedule(static, 1)
+    for (int k = phase; k < S; k += 2)
+      for (int i2 = layers[k]; i2 < layers[k + 1]; ++i2)
+        for (int i1 = 0; i1 < g.n(1); ++i1)
+          for (int i0 = 0; i0 < g.n(0); ++i0) detail::half_cell(g, cs, x, i0, i1, i2, R2, f);
+  }
+}
+
+/// Parallel gather: for each particle a, f(a, b, r_ab, r2) for every b != a with r2 < radius^2
+/// (neighbour cells in linear order, b ascending within a cell). f writes data of a only. Each
+/// a is handled by one thread in a fixed order: bit-identical for any thread count.
+template <class F>
+void for_each_neighbour(const CellGrid& g, std::span<const Vec3> pos, double radius, F&& f,
+                        int threads = 0) {
+  detail::check_loop(g, pos.size(), radius, "for_each_neighbour");
+  const double R2 = radius * radius;
+  const auto cs = g.cell_start();
+  const Vec3* x = pos.data();
+  const int n2 = g.n(2);
+#pragma omp parallel for schedule(static, 1) num_threads(detail::thread_count(threads))
+  for (int i2 = 0; i2 < n2; ++i2)
+    for (int i1 = 0; i1 < g.n(1); ++i1)
+      for (int i0 = 0; i0 < g.n(0); ++i0) detail::gather_cell(g, cs, x, i0, i1, i2, R2, f);
+}
+
+/// Serial point query: f(b, r, r2) for every particle b with r2 < radius^2, r = (p - x_b) - s
+/// (minimum image, p first wrapped into the box on periodic axes). p may lie outside the box on
+/// a non-periodic axis (it then finds the particles within radius of it, if any).
+template <class F>
+void for_each_near(const CellGrid& g, std::span<const Vec3> pos, Vec3 p, double radius, F&& f) {
+  detail::check_loop(g, pos.size(), radius, "for_each_near");
+  if (!p.allFinite()) throw Error("for_each_near: the query point is not finite");
+  wrap_periodic(g, std::span<Vec3>(&p, 1));
+  int ig[3];
+  for (int gi = 0; gi < 3; ++gi) {
+    const int k = g.axis(gi);
+    const double t = (p[k] - g.box().lo[k]) / g.edge(k);
+    const int c = t < 0 ? 0 : (t >= g.n(gi) ? g.n(gi) - 1 : static_cast<int>(t));
+    ig[gi] = c;
+  }
+  const double R2 = radius * radius;
+  const auto cs = g.cell_start();
+  detail::Range ranges[27];
+  const int nr = detail::full_stencil(g, cs, ig[0], ig[1], ig[2], ranges);
+  for (int k = 0; k < nr; ++k) {
+    const detail::Range& r = ranges[k];
+    for (std::size_t b = r.begin; b < r.end; ++b) {
+      Vec3 d = p - pos[b];
+      if (r.shifted) d -= r.shift;
+      const double r2 = norm2(d);
+      if (r2 < R2) f(b, d, r2);
+    }
+  }
+}
+
+}  // namespace sphworks::spatial
