@@ -47,9 +47,11 @@ struct QuarticKernel {
   explicit constexpr QuarticKernel(double h_) : h(h_), sigma(1.0 / (20.0 * std::numbers::pi * h_ * h_ * h_)) {}
   constexpr double support() const { return kSupportFactor * h; }
 
+  // The cut-off also tests r against support(): (2.5h)/h rounds below 2.5 for about 2% of h
+  // values, which left W(support()) and dW(support()) at ~1e-55 instead of exactly 0.
   constexpr double W(double r) const {
     const double q = r / h;
-    if (q >= 2.5) return 0.0;
+    if (q >= 2.5 || r >= support()) return 0.0;
     double s = p4(2.5 - q);
     if (q < 1.5) s -= 5.0 * p4(1.5 - q);
     if (q < 0.5) s += 10.0 * p4(0.5 - q);
@@ -58,7 +60,7 @@ struct QuarticKernel {
   /// dW/dr (<= 0).
   constexpr double dW(double r) const {
     const double q = r / h;
-    if (q >= 2.5) return 0.0;
+    if (q >= 2.5 || r >= support()) return 0.0;
     double s = p3(2.5 - q);
     if (q < 1.5) s -= 5.0 * p3(1.5 - q);
     if (q < 0.5) s += 10.0 * p3(0.5 - q);
