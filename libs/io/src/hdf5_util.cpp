@@ -282,6 +282,13 @@ Id open_file(const std::filesystem::path& path, const Reader& r) {
 
 bool has_attr(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }
 
+void write_format(hid_t root, const std::string& format, int major, int minor,
+                  const std::string& file) {
+  write_attr(root, "format", format, file);
+  write_attr(root, "format_version_major", major, file);
+  write_attr(root, "format_version_minor", minor, file);
+}
+
 void check_format(hid_t root, const Reader& r, const std::string& format, int our_major,
                   const std::string& kind, const std::string& writers) {
   // Identity and version first: everything after depends on the layout they promise.

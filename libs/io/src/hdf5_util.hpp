@@ -110,6 +110,10 @@ void close_file(Id& file, const std::string& name);
 // --- reading (throw sphworks::InputError through Reader::refuse) ---
 Id open_file(const std::filesystem::path& path, const Reader& r);
 bool has_attr(hid_t obj, const std::string& name);
+/// Writes a file's identity (attributes "format", "format_version_major/minor"), the
+/// counterpart of check_format.
+void write_format(hid_t root, const std::string& format, int major, int minor,
+                  const std::string& file);
 /// Checks a file's identity: attribute "format" equal to `format` and a major version equal to
 /// `major` (a newer minor is accepted). `kind` names the file in messages ("particle file"),
 /// `writers` who writes it ("sph-mesh2particles, sph-wall or sph-solve").

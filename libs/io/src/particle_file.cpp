@@ -65,9 +65,7 @@ void write_particle_file(const std::filesystem::path& path, const ParticleSet& p
     h5::ErrorSilence quiet;
     h5::Id file = h5::create_file(out.temp_path(), name);
     const hid_t root = file.get();
-    h5::write_attr(root, "format", std::string(kFormat), name);
-    h5::write_attr(root, "format_version_major", kParticleFormatMajor, name);
-    h5::write_attr(root, "format_version_minor", kParticleFormatMinor, name);
+    h5::write_format(root, kFormat, kParticleFormatMajor, kParticleFormatMinor, name);
     h5::write_attr(root, "dr", meta.dr, name);
     h5::write_attr(root, "time", meta.time, name);
     h5::write_attr(root, "step", meta.step, name);

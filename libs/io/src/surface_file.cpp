@@ -75,9 +75,7 @@ void write_surface_file(const std::filesystem::path& path, const SurfaceSet& s) 
     h5::ErrorSilence quiet;
     h5::Id file = h5::create_file(out.temp_path(), name);
     const hid_t root = file.get();
-    h5::write_attr(root, "format", std::string(kFormat), name);
-    h5::write_attr(root, "format_version_major", kSurfaceFormatMajor, name);
-    h5::write_attr(root, "format_version_minor", kSurfaceFormatMinor, name);
+    h5::write_format(root, kFormat, kSurfaceFormatMajor, kSurfaceFormatMinor, name);
     h5::write_attr(root, "dr", s.dr, name);
     h5::write_attr(root, "case_name", s.case_name, name);
     h5::write_attr(root, "creator", s.creator, name);
