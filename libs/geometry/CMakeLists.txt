@@ -26,4 +26,5 @@ target_sources(sphworks_geometry PRIVATE src/wall_stage.cpp)
 
 # --- walls: surface sampling, fictitious layers, edge fill ---
 target_sources(sphworks_geometry PRIVATE
-  src/wall_sampling.cpp src/wall_patches.cpp src/wall_curved.cpp src/wall_query.cpp)
+  src/wall_sampling.cpp src/wall_patches.cpp src/wall_curved.cpp src/wall_query.cpp
+  src/wall_gap.cpp)

@@ -308,12 +308,12 @@ void check_completeness(const std::vector<Vec3>& pos, const std::vector<double>&
 
 }  // namespace
 
-TEST(WallSampling, SphericKernelCompleteness) {
-  const auto& [ps, rep] = spheric();
-  std::vector<Vec3> pos(ps.position);
-  std::vector<double> vol(ps.volume);
-  // Fluid lattice (design §5b): cell-centred nodes from (3.22, 0, 0), 0.25 dr clear of the
-  // walls, the whole tank below z = 1 (so no free surface near the test points).
+namespace {
+
+// Fluid lattice (design §5b): cell-centred nodes from (3.22, 0, 0), 0.25 dr clear of the
+// walls, the whole tank below z = 1 (so no free surface near the test points).
+ParticleSet spheric_fluid() {
+  ParticleSet f;
   const double c = 0.25 * kDr;
   for (long i = -200; i < 0; ++i)
     for (long j = 0; j < 40; ++j)
@@ -321,23 +321,28 @@ TEST(WallSampling, SphericKernelCompleteness) {
         const Vec3 p(3.22 + (i + 0.5) * kDr, (j + 0.5) * kDr, (l + 0.5) * kDr);
         if (p.x() <= c || p.y() <= c || p.y() >= 1 - c || p.z() <= c || p.z() >= 1) continue;
         if (box_distance(p, kBoxLo, kBoxHi) <= c) continue;
-        pos.push_back(p), vol.push_back(kDr * kDr * kDr);
+        const std::size_t n = f.size();
+        f.resize(n + 1);
+        f.id[n] = n, f.position[n] = p, f.volume[n] = kDr * kDr * kDr;
       }
-  // Points in the fluid within one support S of a wall and at least 0.25 dr from every wall,
-  // sorted into regions. The tank's floor z = 0, side y = 0 and end x = 3.22 lie on the fluid
-  // lattice's cell faces (first fluid node half a cell away); its end x = 0 and side y = 1 do
-  // not (nodes 0.32 dr and 0.77 dr away), nor do the box's faces (0.3..1.3 dr, the top 1.1 dr
-  // once the 0.25 dr clearance drops the node 0.11 dr above it): there the fluid set itself
-  // has a gap or an excess next to the wall that no wall sampling can cancel (stage 1 owns
-  // it). Asserted: the on-lattice tank regions; measured (docs/walls.md): the others.
-  const double S = 3.75 * kDr;
-  enum Region { TankFace, TankEdge, TankCorner, TankOff, BoxFace, BoxEdge, BoxCorner, BoxOnFloor, kRegions };
-  const char* names[kRegions] = {"tank faces (on lattice)", "tank concave edges (on lattice)",
-                                 "tank concave corner (3.22,0,0)", "tank off-lattice faces/edges (x=0, y=1)",
-                                 "box faces", "box convex edges", "box convex corners",
-                                 "box-floor concave edges (two bodies)"};
-  const bool asserted[kRegions] = {true, true, true, false, false, false, false, false};
-  std::vector<Vec3> pts[kRegions];
+  return f;
+}
+
+// Points in the fluid within one support S of a wall and at least 0.25 dr from every wall,
+// sorted into regions. The tank's floor z = 0, side y = 0 and end x = 3.22 lie on the fluid
+// lattice's cell faces (first fluid node half a cell away); its end x = 0 and side y = 1 do
+// not (nodes 0.32 dr and 0.77 dr away), nor do the box's faces (0.46..0.83 dr, the top 1.11 dr
+// once the 0.25 dr clearance drops the node 0.11 dr above it): there the fluid set itself
+// has a gap or an excess next to the wall (compensate_fluid_gap moves it into the walls).
+enum Region { TankFace, TankEdge, TankCorner, TankOff, BoxFace, BoxEdge, BoxCorner, BoxOnFloor, kRegions };
+const char* const kRegionNames[kRegions] = {"tank faces (on lattice)", "tank concave edges (on lattice)",
+                                            "tank concave corner (3.22,0,0)", "tank off-lattice faces/edges (x=0, y=1)",
+                                            "box faces", "box convex edges", "box convex corners",
+                                            "box-floor concave edges (two bodies)"};
+
+std::array<std::vector<Vec3>, kRegions> spheric_region_points() {
+  const double c = 0.25 * kDr, S = 3.75 * kDr;
+  std::array<std::vector<Vec3>, kRegions> pts;
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> U(0, 1);
   auto classify = [&](const Vec3& x) -> int {
@@ -381,12 +386,148 @@ TEST(WallSampling, SphericKernelCompleteness) {
     const int r = classify(x);
     if (r >= 0 && pts[r].size() < want) pts[r].push_back(x);
   }
+  return pts;
+}
+
+void append_set(std::vector<Vec3>& pos, std::vector<double>& vol, const ParticleSet& ps) {
+  pos.insert(pos.end(), ps.position.begin(), ps.position.end());
+  vol.insert(vol.end(), ps.volume.begin(), ps.volume.end());
+}
+
+}  // namespace
+
+// Uncompensated walls: the fluid's own gap next to off-lattice surfaces shows (docs/walls.md).
+TEST(WallSampling, SphericKernelCompleteness) {
+  const auto& [ps, rep] = spheric();
+  std::vector<Vec3> pos;
+  std::vector<double> vol;
+  append_set(pos, vol, ps);
+  append_set(pos, vol, spheric_fluid());
+  // Asserted: the on-lattice tank regions; measured (docs/walls.md): the others.
+  const bool asserted[kRegions] = {true, true, true, false, false, false, false, false};
+  const auto pts = spheric_region_points();
   for (int r = 0; r < kRegions; ++r) {
-    ASSERT_GE(pts[r].size(), 200u) << names[r];
+    ASSERT_GE(pts[r].size(), 200u) << kRegionNames[r];
     // The concave corner: measured max 1.035 (quartic 1.5), 1.033 (cubic 1.732), 1.025
     // (Wendland 2): the end correction is one-dimensional and the three faces' second-order
     // cross terms add up there; asserted at the measured level, not at 1.03.
-    check_completeness(pos, vol, pts[r], kDr, 0, names[r], asserted[r], 0.97, r == TankCorner ? 1.04 : 1.03);
+    check_completeness(pos, vol, pts[r], kDr, 0, kRegionNames[r], asserted[r], 0.97, r == TankCorner ? 1.04 : 1.03);
+  }
+}
+
+// The fluid's gap next to off-lattice surfaces moved into the wall volumes
+// (compensate_fluid_gap): on-lattice particles keep their volumes bit for bit; the kernel sums
+// of the off-lattice regions are printed for both variants (docs/walls.md) and asserted, for
+// the default (second order), at the measured levels.
+TEST(WallSampling, SphericGapCompensation) {
+  const auto& [ps0, rep0] = spheric();
+  const ParticleSet fluid = spheric_fluid();
+  const auto pts = spheric_region_points();
+  // Measured with the default (quartic 1.5, cubic 1.732, Wendland 2): tank off-lattice
+  // 0.977-1.039, box faces 0.932-1.019, box convex edges 0.945-1.011, box corners 0.977-1.006,
+  // box-floor 0.967-1.069 (before: 0.87-1.07, 0.69-1.00, 0.77-1.00, 0.90-1.00, 0.80-1.02).
+  const double lo[kRegions] = {0.97, 0.97, 0.97, 0.97, 0.925, 0.94, 0.97, 0.96};
+  const double hi[kRegions] = {1.03, 1.03, 1.04, 1.045, 1.025, 1.02, 1.01, 1.075};
+  for (int variant = 0; variant < 2; ++variant) {
+    ParticleSet ps = ps0;
+    g::GapOptions go;
+    go.second_order = variant == 0;
+    const auto gr = g::compensate_fluid_gap(ps, fluid, spheric_specs(), spheric_options(), go);
+    std::printf("gap (%s order): %zu walls, %zu compensated (%zu clamped), %zu on lattice, %zu no fluid, g %.3f..%.3f dr, net %+.3e m3\n",
+                variant ? "first" : "second", gr.walls, gr.compensated, gr.clamped, gr.on_lattice, gr.no_fluid,
+                gr.gap_min_dr, gr.gap_max_dr, gr.volume_added);
+    // Expected gaps: tank x = 0 at 0.318 dr, the box top at 1.109 dr (its 0.109 dr node dropped).
+    EXPECT_NEAR(gr.gap_min_dr, 3.22 / kDr - std::floor(3.22 / kDr - 0.5) - 0.5, 1e-9);
+    EXPECT_NEAR(gr.gap_max_dr, 1.0 + (std::ceil(kBoxHi.z() / kDr - 0.5) + 0.5) - kBoxHi.z() / kDr, 1e-9);
+    EXPECT_EQ(gr.walls, gr.compensated + gr.on_lattice + gr.no_fluid);
+    EXPECT_EQ(gr.clamped, 0u);
+    // On-lattice surfaces (tank z = 0, y = 0, x = 3.22) keep every volume exactly; off-lattice
+    // wall particles (tank x = 0, y = 1, box faces) all change.
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const Vec3& x = ps.position[i];
+      const bool off = ps.body[i] == 1 || x.x() < 1e-9 || x.y() > 1 - 1e-9;
+      if (!off) {
+        EXPECT_EQ(ps.volume[i], ps0.volume[i]) << i;
+      }
+      if (off && ps.kind[i] == Kind::Wall && ps.body[i] == 0 && x.z() > kDr) {
+        EXPECT_NE(ps.volume[i], ps0.volume[i]) << i;
+      }
+    }
+    std::vector<Vec3> pos;
+    std::vector<double> vol;
+    append_set(pos, vol, ps);
+    append_set(pos, vol, fluid);
+    for (int r = 0; r < kRegions; ++r)
+      check_completeness(pos, vol, pts[r], kDr, 0, kRegionNames[r], variant == 0, lo[r], hi[r]);
+  }
+}
+
+// A flat floor against fluid whose first node sits g above it (x and y periodic): the gap
+// compensation brings the kernel sums into [0.97, 1.03] for g from 0.25 to 1.11 dr ([0.97, 1.04] at 1.25 dr),
+// where without it they leave the band (measured minima 0.67..0.87 for g >= 0.78 dr, maxima
+// up to 1.08 for g = 0.25 dr).
+TEST(WallSampling, GapCompensationOnAFlatFloor) {
+  const double dr = 0.02, L = 10 * dr, H = 12 * dr;
+  io::SurfaceSet s;
+  io::SurfaceBody ch;
+  ch.name = "slab";
+  ch.fluid_side = io::FluidSide::Inside;
+  ch.mesh = g::box_mesh(Vec3::Zero(), Vec3(L, L, H));
+  g::flip_winding(ch.mesh);
+  s.bodies = {ch};
+  g::WallOptions o;
+  o.dr = dr;
+  o.periodic_axes = {0, 1};
+  o.domain_min = Vec3(0, 0, -1);
+  o.domain_max = Vec3(L, L, 1);
+  const std::vector<g::WallBodySpec> specs{{"slab", 0, io::FluidSide::Inside, 3, 0.0}};
+  g::WallReport rep;
+  const auto walls0 = g::generate_walls(s, specs, o, rep);
+  std::vector<Vec3> points;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (int n = 0; n < 600; ++n) points.push_back(Vec3(L * U(rng), L * U(rng), (0.25 + 3.5 * U(rng)) * dr));
+  for (double gdr : {0.25, 0.5, 0.78, 1.11, 1.25}) {
+    ParticleSet fluid;  // nodes at (g + k) dr, 0.25 dr clear of the ceiling at 12 dr
+    double top = 0;
+    for (int i = 0; i < 10; ++i)
+      for (int j = 0; j < 10; ++j)
+        for (int k = 0; gdr + k < 11.75; ++k) {
+          const std::size_t n = fluid.size();
+          fluid.resize(n + 1);
+          fluid.position[n] = Vec3((i + 0.5) * dr, (j + 0.5) * dr, (gdr + k) * dr), fluid.volume[n] = dr * dr * dr;
+          top = gdr + k;
+        }
+    for (int on = 0; on < 2; ++on) {
+      ParticleSet walls = walls0;
+      g::GapOptions go;
+      go.enabled = on == 1;
+      const auto gr = g::compensate_fluid_gap(walls, fluid, specs, o, go);
+      if (on) {
+        EXPECT_EQ(gr.walls, 200u);  // floor and ceiling, 10 x 10 each
+        EXPECT_EQ(gr.compensated + gr.on_lattice, 200u);
+        EXPECT_NEAR(gr.gap_min_dr, std::min(gdr, 12 - top), 1e-9);  // floor and ceiling gaps
+      }
+      if (gdr == 0.5) {  // on the lattice: bit-identical
+        for (std::size_t i = 0; i < walls.size(); ++i) {
+          if (walls.position[i].z() < H / 2) {
+            EXPECT_EQ(walls.volume[i], walls0.volume[i]);
+          }
+        }
+      }
+      // check_completeness wraps x only: the y images are copied in.
+      std::vector<Vec3> pos;
+      std::vector<double> vol;
+      for (double dy : {-L, 0.0, L}) {
+        for (std::size_t i = 0; i < walls.size(); ++i) pos.push_back(walls.position[i] + Vec3(0, dy, 0)), vol.push_back(walls.volume[i]);
+        for (std::size_t i = 0; i < fluid.size(); ++i) pos.push_back(fluid.position[i] + Vec3(0, dy, 0)), vol.push_back(fluid.volume[i]);
+      }
+      char what[80];
+      std::snprintf(what, sizeof what, "flat floor g=%.2f dr, %s", gdr, on ? "compensated" : "as generated");
+      // g = 1.25 dr, the far end of the clearance range: measured max 1.035 (quartic 1.5), the
+      // third-order term of the slab expansion (docs/walls.md).
+      check_completeness(pos, vol, points, dr, L, what, on == 1 || gdr == 0.5, 0.97, gdr > 1.2 ? 1.04 : 1.03);
+    }
   }
 }
 

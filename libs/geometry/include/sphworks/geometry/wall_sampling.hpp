@@ -94,4 +94,38 @@ LayerFractions layer_fractions(WallVolumeRule rule, double dr, double layer_spac
 ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<WallBodySpec>& specs,
                            const WallOptions& options, WallReport& report, Log* log = nullptr);
 
+/// Compensation of the fluid set's gap next to surfaces off the fluid lattice (docs/walls.md,
+/// "Off-lattice surfaces"). The layer volumes above assume the fluid's first node half a cell
+/// from the surface (its midpoint rule then starts at the surface). Where the first fluid node
+/// is at g instead, the fluid covers [g - dr/2, inf): a slab delta = g - dr/2 thick is missing
+/// (delta > 0) or doubled (delta < 0). compensate_fluid_gap estimates g per wall particle (the
+/// smallest normal distance of a fluid particle within lateral_radius_dr * dr of its normal line
+/// and between 0 and max_gap_dr * dr along it) and adds the slab to the wall particle:
+/// f0 -> f0 + delta/D, plus (second_order) delta^2/(2 D^2) moved from its layer-1 child to it
+/// (the slab's linear term). g = dr/2 (to 1e-6 dr) leaves the volumes bit-identical.
+struct GapOptions {
+  bool enabled = true;
+  double lateral_radius_dr = 0.75;
+  double max_gap_dr = 2.0;      ///< no fluid nearer along the normal: the particle is left alone
+  double max_fraction = 2.0;    ///< new wall fraction clamped to [0, max_fraction]
+  bool second_order = true;
+};
+
+struct GapReport {
+  std::size_t walls = 0;          ///< wall particles examined
+  std::size_t no_fluid = 0;       ///< no fluid near their normal line: unchanged
+  std::size_t on_lattice = 0;     ///< g = dr/2: unchanged
+  std::size_t compensated = 0;    ///< volume changed
+  std::size_t clamped = 0;        ///< of those, fraction clamped
+  double gap_min_dr = 0, gap_max_dr = 0;  ///< g / dr over the particles with fluid nearby
+  double volume_added = 0;        ///< m^3, net over wall + layer-1 particles
+};
+
+/// Adjusts the volumes of the Wall particles (and of their layer-1 children) of `walls`, the
+/// output of generate_walls with the same specs and options, against the fluid particles of
+/// `fluid` (same local origin; minimum image on options.periodic_axes). Reads the fluid only.
+GapReport compensate_fluid_gap(ParticleSet& walls, const ParticleSet& fluid,
+                               const std::vector<WallBodySpec>& specs, const WallOptions& options,
+                               const GapOptions& gap = {});
+
 }  // namespace sphworks::geometry
