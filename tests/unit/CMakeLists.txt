@@ -32,6 +32,8 @@ sphworks_test(test_sph_kernels SOURCES sph/test_kernels.cpp LIBS sphworks::sph)
 # --- geometry: walls ---
 sphworks_test(test_geometry_walls SOURCES geometry/test_wall_sampling.cpp
   LIBS sphworks::geometry sphworks::sph)
+sphworks_test(test_geometry_walls_curved SOURCES geometry/test_wall_curved.cpp
+  LIBS sphworks::geometry)
 
 # --- spatial: cell list, pair iteration ---
 sphworks_test(test_spatial SOURCES spatial/test_cell_grid.cpp spatial/test_pair_loop.cpp
