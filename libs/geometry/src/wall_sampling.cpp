@@ -2,10 +2,13 @@
 // wall_sampling.hpp and docs/walls.md). Sampling and surface queries live in wall_*.cpp.
 #include "sphworks/geometry/wall_sampling.hpp"
 
+#include "sphworks/core/progress.hpp"
+
 #include "sphworks/core/error.hpp"
 #include "wall_internal.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -203,6 +206,8 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
     w.query = std::make_unique<wall::SurfaceQuery>(w.mesh);
     wall::AnalysisOptions ao{dr, opt.lattice_origin, opt.periodic_axes, opt.domain_min, opt.domain_max,
                              w.N > 0 ? (w.N + 1.0) * w.D : 0.0};
+    if (log && w.mesh.triangles.size() > 100000)
+      log->info("walls: body '", spec.name, "': sampling ", w.mesh.triangles.size(), " triangles");
     auto an = wall::analyse_and_sample_planar(w.mesh, ao);
     br.planar_patches = an.planar.size();
     br.curved_regions = an.curved_regions.size();
@@ -272,7 +277,10 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
   std::vector<Particle*> order;
   for (auto& p : walls) order.push_back(&p);
   for (auto& p : fict) order.push_back(&p);
+  std::optional<Progress> merging;
+  if (log) merging.emplace(*log, "walls: merging", order.size(), "particles");
   for (std::size_t i = 0; i < order.size(); ++i) {
+    if (merging && (i & 4095) == 0) merging->update(i);
     std::size_t j;
     double d;
     if (md > 0 && all.nearest(order[i]->pos, md, j, d)) {
@@ -283,6 +291,7 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
     }
     all.insert(order[i]->pos, i);
   }
+  if (merging) merging->finish();
 
   // Edge and corner fill from the patch lattices extended past their borders, in two passes.
   // 1. Right-angle wedges and corners (the nearest surface feature an edge or vertex where
