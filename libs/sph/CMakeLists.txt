@@ -1,5 +1,6 @@
-# sphworks::sph — SPH kernels (header-only value types) and, later, the operators of the
-# schemes. Sits above geometry in the module order; geometry never links it.
+# sphworks::sph — SPH kernels (header-only value types) and the operators of the schemes
+# (WCSPH: eos.hpp, wcsph_terms.hpp, density_diffusion.hpp; header-only, docs/wcsph.md).
+# Sits above geometry in the module order; geometry never links it.
 add_library(sphworks_sph INTERFACE)
 add_library(sphworks::sph ALIAS sphworks_sph)
 target_include_directories(sphworks_sph INTERFACE include)

@@ -38,3 +38,8 @@ sphworks_test(test_geometry_walls_curved SOURCES geometry/test_wall_curved.cpp
 # --- spatial: cell list, pair iteration ---
 sphworks_test(test_spatial SOURCES spatial/test_cell_grid.cpp spatial/test_pair_loop.cpp
   LIBS sphworks::spatial)
+
+# --- sph: WCSPH terms ---
+sphworks_test(test_sph_wcsph SOURCES sph/test_wcsph_terms.cpp
+  LIBS sphworks::sph sphworks::spatial)
+
