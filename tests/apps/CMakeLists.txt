@@ -8,3 +8,7 @@ sphworks_test(test_app_wall SOURCES test_wall.cpp
               LIBS sphworks::io sphworks::geometry sphworks_geometry_test_files
               LABELS apps TIMEOUT 300)
 add_dependencies(test_app_wall sph-wall sph-mesh2particles)
+
+sphworks_test(test_app_post SOURCES test_post.cpp LIBS sphworks::post sphworks::io
+              LABELS apps TIMEOUT 300)
+add_dependencies(test_app_post sph-post sph-mesh2particles)

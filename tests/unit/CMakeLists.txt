@@ -43,3 +43,5 @@ sphworks_test(test_spatial SOURCES spatial/test_cell_grid.cpp spatial/test_pair_
 sphworks_test(test_sph_wcsph SOURCES sph/test_wcsph_terms.cpp
   LIBS sphworks::sph sphworks::spatial)
 
+# --- post: wall crossings ---
+sphworks_test(test_post_wall_crossing SOURCES post/test_wall_crossing.cpp LIBS sphworks::post)
