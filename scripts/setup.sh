@@ -89,6 +89,7 @@ case "$action" in
     case_file="$root/cases/spheric-test2/case.toml"
     "$build_dir/apps/sph-mesh2particles/sph-mesh2particles" "$case_file" --out-dir "$out"
     "$build_dir/apps/sph-wall/sph-wall" "$case_file" --run-dir "$out"
+    "$build_dir/apps/sph-post/sph-post" check-walls --surfaces "$out/surfaces.h5" "$out/fluid.h5"
     echo "setup: done. Open $out/fluid.vtu, $out/walls.vtu and $out/surfaces.vtp in ParaView."
     ;;
 esac

@@ -49,10 +49,10 @@ int check_walls(const std::string& surfaces_file, const std::vector<std::string>
   }
   if (total > 0) {
     std::cerr << "check failed: " << total << " wall crossings in " << failed_files << " of "
-              << files.size() << " files\n";
+              << files.size() << (files.size() == 1 ? " file\n" : " files\n");
     return post::kExitCheckFailed;
   }
-  log.info("no wall crossings in ", files.size(), " files");
+  log.info("no wall crossings in ", files.size(), files.size() == 1 ? " file" : " files");
   return kExitOk;
 }
 
