@@ -177,16 +177,23 @@ std::size_t Solid::num_triangles() const { return impl_->mesh.number_of_faces();
 
 struct SurfaceDistance::Impl {
   Triangles triangles;
+  std::vector<std::size_t> source;  // index in the input mesh of each kept triangle
+  std::vector<std::int64_t> kept;   // input index -> position in `triangles`, -1 if dropped
   SoupTree tree;
 
   explicit Impl(const TriangleMesh& tm) {
     triangles.reserve(tm.triangles.size());
-    for (const auto& t : tm.triangles) {
+    for (std::size_t k = 0; k < tm.triangles.size(); ++k) {
+      const auto& t = tm.triangles[k];
       for (auto i : t)
         if (i >= tm.vertices.size()) throw Error("surface distance: vertex index out of range");
       K::Triangle_3 tri(to_point(tm.vertices[t[0]]), to_point(tm.vertices[t[1]]),
                         to_point(tm.vertices[t[2]]));
-      if (!tri.is_degenerate()) triangles.push_back(tri);
+      kept.push_back(-1);
+      if (tri.is_degenerate()) continue;
+      kept.back() = static_cast<std::int64_t>(triangles.size());
+      triangles.push_back(tri);
+      source.push_back(k);
     }
     if (!triangles.empty()) {
       tree.insert(triangles.cbegin(), triangles.cend());
@@ -205,6 +212,33 @@ SurfaceDistance& SurfaceDistance::operator=(SurfaceDistance&&) noexcept = defaul
 double SurfaceDistance::squared_distance(const Vec3& p) const {
   if (impl_->triangles.empty()) return std::numeric_limits<double>::infinity();
   return impl_->tree.squared_distance(to_point(p));
+}
+
+SurfaceDistance::Closest SurfaceDistance::closest(const Vec3& p) const {
+  if (impl_->triangles.empty()) throw Error("surface distance: closest point of an empty surface");
+  const auto [q, it] = impl_->tree.closest_point_and_primitive(to_point(p));
+  return {Vec3(q.x(), q.y(), q.z()),
+          impl_->source[static_cast<std::size_t>(it - impl_->triangles.cbegin())]};
+}
+
+std::vector<std::size_t> SurfaceDistance::triangles_within(const Vec3& p, double radius) const {
+  std::vector<std::size_t> out;
+  if (impl_->triangles.empty() || !(radius >= 0)) return out;
+  std::vector<SoupPrimitive::Id> hit;
+  impl_->tree.all_intersected_primitives(K::Sphere_3(to_point(p), radius * radius),
+                                         std::back_inserter(hit));
+  out.reserve(hit.size());
+  for (const auto it : hit)
+    out.push_back(impl_->source[static_cast<std::size_t>(it - impl_->triangles.cbegin())]);
+  return out;
+}
+
+Vec3 SurfaceDistance::closest_on_triangle(std::size_t triangle, const Vec3& p) const {
+  if (triangle >= impl_->kept.size() || impl_->kept[triangle] < 0)
+    throw Error("surface distance: no such (non-degenerate) triangle");
+  const auto& t = impl_->triangles[static_cast<std::size_t>(impl_->kept[triangle])];
+  const auto q = K().construct_projected_point_3_object()(t, to_point(p));
+  return {q.x(), q.y(), q.z()};
 }
 
 bool SurfaceDistance::closer_than(const Vec3& p, double d) const {

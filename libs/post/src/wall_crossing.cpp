@@ -1,15 +1,11 @@
-// The wall-crossing check: CGAL AABB trees for nearest points (open surfaces, features) and
-// geometry::Solid for the exact inside test of closed bodies. See wall_crossing.hpp.
+// The wall-crossing check: geometry::SurfaceDistance (CGAL AABB trees) for nearest points
+// (open surfaces, features) and geometry::Solid for the exact inside test of closed bodies.
+// See wall_crossing.hpp.
 #include "sphworks/post/wall_crossing.hpp"
 
 #include "sphworks/core/error.hpp"
 #include "sphworks/geometry/primitives.hpp"
 #include "sphworks/geometry/solid.hpp"
-
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -26,17 +22,8 @@
 namespace sphworks::post {
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = K::Point_3;
-using Triangles = std::vector<K::Triangle_3>;
-using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
-
-Point to_point(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-Vec3 to_vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
-
 // Barycentric coordinates below this count as zero: the nearest point lies on an edge or at a
-// vertex (CGAL's projection puts it there up to rounding, far below this).
+// vertex (the projection puts it there up to rounding, far below this).
 constexpr double kOnFeature = 1e-9;
 // Triangles whose unit normals agree this closely lie in one plane (the two halves of a box face).
 constexpr double kSamePlane = 1e-8;
@@ -65,7 +52,6 @@ class BodySurface {
       if (!(n.norm() > 0)) continue;  // degenerate: its points lie on its neighbours' edges
       tri_.push_back(c);
       normal_.push_back(n.normalized());
-      soup_.emplace_back(to_point(a), to_point(b), to_point(d));
     }
     for (std::size_t t = 0; t < tri_.size(); ++t)
       for (int k = 0; k < 3; ++k) {
@@ -80,18 +66,17 @@ class BodySurface {
       }
     for (const auto& [key, e] : edges_)
       if (e.second == 1) border_vertex_[key.first] = border_vertex_[key.second] = 1;
-    if (soup_.empty()) return;
-    tree_.insert(soup_.begin(), soup_.end());
-    tree_.build();  // built now: const queries from many threads later
-    tree_.accelerate_distance_queries();
+    if (tri_.empty()) return;
+    // Built now (tree and distance acceleration): const queries from many threads later.
+    distance_.emplace(TriangleMesh{vertices_, tri_});
   }
 
-  bool empty() const { return soup_.empty(); }
+  bool empty() const { return tri_.empty(); }
 
   /// Nearest point and triangle.
   std::pair<Vec3, std::size_t> nearest(const Vec3& p) const {
-    const auto [q, it] = tree_.closest_point_and_primitive(to_point(p));
-    return {to_vec(q), static_cast<std::size_t>(it - soup_.begin())};
+    const auto c = distance_->closest(p);
+    return {c.point, c.triangle};
   }
 
   /// Signed distance sign from the pseudo-normal at the nearest point: +1 fluid side, -1 the
@@ -136,15 +121,11 @@ class BodySurface {
   std::pair<FeatureKind, Vec3> feature(const Vec3& p, double tie) const {
     const auto [q0, t0] = nearest(p);
     const double d0 = (p - q0).norm();
-    std::vector<Primitive::Id> near;
-    tree_.all_intersected_primitives(K::Sphere_3(to_point(p), (d0 + tie) * (d0 + tie)),
-                                     std::back_inserter(near));
+    const std::vector<std::size_t> near = distance_->triangles_within(p, d0 + tie);
     std::vector<Vec3> plane_n, plane_q;
     bool shared = true;
-    const auto project = K().construct_projected_point_3_object();
-    for (const auto it : near) {
-      const auto t = static_cast<std::size_t>(it - soup_.begin());
-      const Vec3 q = to_vec(project(*it, to_point(p)));
+    for (const std::size_t t : near) {
+      const Vec3 q = distance_->closest_on_triangle(t, p);
       if ((p - q).norm() > d0 + tie) continue;
       if ((q - q0).norm() > tie) shared = false;
       const bool known = std::any_of(plane_n.begin(), plane_n.end(), [&](const Vec3& n) {
@@ -196,8 +177,7 @@ class BodySurface {
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::pair<Vec3, int>> edges_;
   std::vector<Vec3> vertex_normal_;
   std::vector<std::uint8_t> border_vertex_;
-  Triangles soup_;
-  Tree tree_;
+  std::optional<geometry::SurfaceDistance> distance_;
 };
 
 /// One body prepared for the check: its surface and, when closed, the exact inside test.

@@ -69,6 +69,18 @@ class SurfaceDistance {
 
   /// Squared distance to the nearest triangle (infinity when there is none).
   double squared_distance(const Vec3& p) const;
+  /// The nearest point of the surfaces and the index (into the constructor's mesh) of the
+  /// triangle it lies on; the surfaces must not be empty.
+  struct Closest {
+    Vec3 point;
+    std::size_t triangle;
+  };
+  Closest closest(const Vec3& p) const;
+  /// Indices (into the constructor's mesh) of the triangles at a distance <= radius from p.
+  std::vector<std::size_t> triangles_within(const Vec3& p, double radius) const;
+  /// The point of triangle `triangle` (an index into the constructor's mesh, not degenerate)
+  /// nearest p.
+  Vec3 closest_on_triangle(std::size_t triangle, const Vec3& p) const;
   /// True when some triangle is at a distance <= d from p (a ball query that stops at the first
   /// triangle found: much cheaper than a full distance query far from the surfaces).
   bool closer_than(const Vec3& p, double d) const;
