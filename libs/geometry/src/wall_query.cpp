@@ -1,33 +1,21 @@
-// Nearest-feature queries on a body's surface for wall generation: CGAL AABB tree of the
-// welded triangles; which side of the surface a point lies on from the angle-weighted
-// pseudo-normal of the nearest face, edge or vertex (Baerentzen & Aanaes 2005, exact for
+// Nearest-feature queries on a body's surface for wall generation: nearest points from
+// geometry::SurfaceDistance (CGAL's AABB tree, in solid.cpp); which side of the surface a
+// point lies on from the angle-weighted pseudo-normal of the nearest face, edge or vertex (Baerentzen & Aanaes 2005, exact for
 // closed manifold meshes, and correct away from the borders of open ones).
 #include "wall_internal.hpp"
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include "sphworks/geometry/solid.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 namespace sphworks::geometry::wall {
 
-namespace {
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = K::Point_3;
-using Triangles = std::vector<K::Triangle_3>;
-using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
-Point pt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-}  // namespace
-
 struct SurfaceQuery::Impl {
   const WeldedMesh* m;
-  Triangles tris;
-  Tree tree;
+  std::optional<SurfaceDistance> distance;
   std::vector<Vec3> vertex_normal;
   std::vector<char> vertex_border;
 };
@@ -35,11 +23,7 @@ struct SurfaceQuery::Impl {
 SurfaceQuery::SurfaceQuery(const WeldedMesh& m) : impl_(std::make_unique<Impl>()) {
   Impl& I = *impl_;
   I.m = &m;
-  I.tris.reserve(m.triangles.size());
-  for (const auto& t : m.triangles)
-    I.tris.emplace_back(pt(m.vertices[t[0]]), pt(m.vertices[t[1]]), pt(m.vertices[t[2]]));
-  I.tree.insert(I.tris.begin(), I.tris.end());
-  I.tree.accelerate_distance_queries();
+  I.distance.emplace(TriangleMesh{m.vertices, m.triangles});
   I.vertex_normal.assign(m.vertices.size(), Vec3::Zero());
   I.vertex_border.assign(m.vertices.size(), 0);
   for (std::size_t t = 0; t < m.triangles.size(); ++t)
@@ -59,14 +43,12 @@ SurfaceQuery::~SurfaceQuery() = default;
 SurfaceQuery::SurfaceQuery(SurfaceQuery&&) noexcept = default;
 
 double SurfaceQuery::distance(const Vec3& p) const {
-  return std::sqrt(impl_->tree.squared_distance(pt(p)));
+  return std::sqrt(impl_->distance->squared_distance(p));
 }
 
 SurfacePoint SurfaceQuery::classify(const Vec3& p) const {
   const Impl& I = *impl_;
-  const auto [cp, it] = I.tree.closest_point_and_primitive(pt(p));
-  const auto t = static_cast<std::size_t>(it - I.tris.begin());
-  const Vec3 c(cp.x(), cp.y(), cp.z());
+  const auto [c, t] = I.distance->closest(p);
   const auto& tri = I.m->triangles[t];
   const Vec3 &a = I.m->vertices[tri[0]], &b = I.m->vertices[tri[1]], &d = I.m->vertices[tri[2]];
   // Barycentric coordinates of the closest point: which feature it lies on.
