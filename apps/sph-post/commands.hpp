@@ -2,6 +2,7 @@
 // sph-post's commands. Each command lives in its own file: it adds its CLI11 subcommand with
 // its options, and hands back what to run when that subcommand was given. main.cpp lists them.
 #include "sphworks/core/log.hpp"
+#include "sphworks/post/run_folder.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -16,6 +17,14 @@ struct Command {
   /// Runs the command after parsing; returns the exit code.
   std::function<int(Log&)> run;
 };
+
+/// --from/--to/--every on a command that works on a run folder's snapshots.
+inline void add_selection_options(CLI::App* command, post::SnapshotSelection& selection) {
+  command->add_option("--from", selection.from, "first snapshot time to use, s (default: first)");
+  command->add_option("--to", selection.to, "last snapshot time to use, s (default: last)");
+  command->add_option("--every", selection.every,
+                      "use every N-th snapshot of the range (default 1)");
+}
 
 /// check-walls: the solver-independent wall-crossing check (cmd_check_walls.cpp).
 Command add_check_walls(CLI::App& app);

@@ -10,3 +10,6 @@ target_link_libraries(sphworks_post
 
 # --- wall crossings, fluid count ---
 target_sources(sphworks_post PRIVATE src/wall_crossing.cpp)
+
+# --- the run folder: snapshots and their selection ---
+target_sources(sphworks_post PRIVATE src/run_folder.cpp)

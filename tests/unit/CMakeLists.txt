@@ -45,6 +45,7 @@ sphworks_test(test_sph_wcsph SOURCES sph/test_wcsph_terms.cpp
 
 # --- post: wall crossings ---
 sphworks_test(test_post_wall_crossing SOURCES post/test_wall_crossing.cpp LIBS sphworks::post)
+sphworks_test(test_post_run_folder SOURCES post/test_run_folder.cpp LIBS sphworks::post sphworks::io)
 
 # --- solver: probes, forces per body ---
 sphworks_test(test_solver_probes SOURCES solver/test_probes.cpp solver/test_body_forces.cpp

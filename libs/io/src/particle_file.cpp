@@ -134,17 +134,13 @@ void write_particle_file(const std::filesystem::path& path, const ParticleSet& p
   out.commit();
 }
 
-ParticleFile read_particle_file(const std::filesystem::path& path) {
-  const h5::Reader r{path.string()};
-  h5::ErrorSilence quiet;
-  h5::Id file = h5::open_file(path, r);
-  const hid_t root = file.get();
+namespace {
 
+/// The file-level attributes; `count` receives the attribute of that name.
+ParticleMetadata read_metadata(hid_t root, const h5::Reader& r, std::uint64_t& count) {
   h5::check_format(root, r, kFormat, kParticleFormatMajor, "particle file",
                    "sph-mesh2particles, sph-wall or sph-solve");
-
-  ParticleFile out;
-  ParticleMetadata& m = out.meta;
+  ParticleMetadata m;
   m.dr = h5::read_double_attr(root, "dr", r, "");
   m.time = h5::read_double_attr(root, "time", r, "");
   m.step = h5::read_int_attr(root, "step", r, "");
@@ -153,7 +149,33 @@ ParticleFile read_particle_file(const std::filesystem::path& path) {
   m.local_origin = h5::read_vec3_attr(root, "local_origin", r, "");
   m.crs = h5::read_string_attr(root, "crs", r, "");
   m.next_id = h5::read_uint_attr(root, "next_id", r, "");
-  const std::uint64_t count = h5::read_uint_attr(root, "count", r, "");
+  count = h5::read_uint_attr(root, "count", r, "");
+  return m;
+}
+
+}  // namespace
+
+ParticleMetadata read_particle_metadata(const std::filesystem::path& path,
+                                        std::uint64_t* count) {
+  const h5::Reader r{path.string()};
+  h5::ErrorSilence quiet;
+  h5::Id file = h5::open_file(path, r);
+  std::uint64_t n = 0;
+  ParticleMetadata m = read_metadata(file.get(), r, n);
+  if (count) *count = n;
+  return m;
+}
+
+ParticleFile read_particle_file(const std::filesystem::path& path) {
+  const h5::Reader r{path.string()};
+  h5::ErrorSilence quiet;
+  h5::Id file = h5::open_file(path, r);
+  const hid_t root = file.get();
+
+  ParticleFile out;
+  std::uint64_t count = 0;
+  out.meta = read_metadata(root, r, count);
+  const ParticleMetadata& m = out.meta;
 
   const std::string fix_missing = "regenerate the file with " + producer(m.creator);
   // Format 1.1 lists the datasets written; a field it leaves out was omitted on purpose

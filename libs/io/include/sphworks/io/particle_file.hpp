@@ -59,4 +59,9 @@ void write_particle_file(const std::filesystem::path& path, const ParticleSet& p
 /// field gets neutral values and is named in `absent_fields`.
 ParticleFile read_particle_file(const std::filesystem::path& path);
 
+/// Reads only the file-level attributes (cheap: no dataset is read), with the same refusals
+/// as read_particle_file for a file that is no particle file; `count` gets the particle count.
+ParticleMetadata read_particle_metadata(const std::filesystem::path& path,
+                                        std::uint64_t* count = nullptr);
+
 }  // namespace sphworks::io
