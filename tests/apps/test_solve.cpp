@@ -11,6 +11,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using namespace sphworks;
@@ -194,26 +196,38 @@ void expect_bit_identical(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(ca.state, cb.state);
 }
 
+// The stage options of the SPHERIC `ci` case, quiet.
+std::string spheric_ci_stages() {
+  const fs::path c = sphworks::test::source_dir() / "cases/spheric-test2/case.toml";
+  return " -q " + quote(c) + " --variant ci ";
+}
+
+// Stages 1 and 2 of the SPHERIC `ci` case in dir/runs[0], their files copied to the other runs.
+void prepare_spheric_ci(const fs::path& dir, const std::vector<std::string>& runs) {
+  const std::string stages = spheric_ci_stages();
+  const fs::path first = dir / runs.front();
+  ASSERT_EQ(run(quote(sphworks::test::app("sph-mesh2particles")) + stages + "--out-dir " +
+                quote(first))
+                .exit_code,
+            0);
+  ASSERT_EQ(run(quote(sphworks::test::app("sph-wall")) + stages + "--run-dir " + quote(first))
+                .exit_code,
+            0);
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    fs::create_directories(dir / runs[k]);
+    for (const char* f : {"fluid.h5", "walls.h5", "surfaces.h5"})
+      fs::copy_file(first / f, dir / runs[k] / f);
+  }
+}
+
 }  // namespace
 
 // The SPHERIC `ci` dam break with variable dt, delta-SPH and Shepard on (issue acceptance):
 // two identical runs are bit-identical; 200 steps straight equal 100 + restart + 100.
 TEST(SphSolve, DeterministicAndRestartBitForBit) {
   const auto dir = sphworks::test::scratch_dir();
-  const fs::path c = sphworks::test::source_dir() / "cases/spheric-test2/case.toml";
-  const std::string stages = " -q " + quote(c) + " --variant ci ";
-  ASSERT_EQ(run(quote(sphworks::test::app("sph-mesh2particles")) + stages + "--out-dir " +
-                quote(dir / "a"))
-                .exit_code,
-            0);
-  ASSERT_EQ(run(quote(sphworks::test::app("sph-wall")) + stages + "--run-dir " + quote(dir / "a"))
-                .exit_code,
-            0);
-  for (const char* d : {"b", "c"}) {
-    fs::create_directories(dir / d);
-    for (const char* f : {"fluid.h5", "walls.h5", "surfaces.h5"})
-      fs::copy_file(dir / "a" / f, dir / d / f);
-  }
+  const std::string stages = spheric_ci_stages();
+  ASSERT_NO_FATAL_FAILURE(prepare_spheric_ci(dir, {"a", "b", "c"}));
   const std::string opts = stages +
                            "--set solver.density_diffusion=fourtakas --set solver.shepard_every=30 "
                            "--set solver.dt=0 --set output.interval=0.02 --run-dir ";
@@ -234,4 +248,27 @@ TEST(SphSolve, DeterministicAndRestartBitForBit) {
             sphworks::test::read_text(dir / "c/out/forces.csv"));
   EXPECT_EQ(sphworks::test::read_text(dir / "a/out/particles.xmf"),
             sphworks::test::read_text(dir / "c/out/particles.xmf"));
+}
+
+// Verlet keeps the velocity and density of t_{n-1}: a restart between two Euler steps must
+// bring them back (and the Shepard filter, which clears them, must act the same way).
+TEST(SphSolve, VerletRestartBitForBit) {
+  const auto dir = sphworks::test::scratch_dir();
+  const std::string stages = spheric_ci_stages();
+  ASSERT_NO_FATAL_FAILURE(prepare_spheric_ci(dir, {"a", "b"}));
+  const std::string opts = stages +
+                           "--set solver.preset=dualsphysics --set solver.verlet_euler_every=7 "
+                           "--set solver.shepard_every=25 --set output.interval=0.005 --run-dir ";
+  auto r = run(solve_exe() + opts + quote(dir / "a") + " --until-step 60");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = run(solve_exe() + opts + quote(dir / "b") + " --until-step 33");  // 33 % 7 = 5
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = run(solve_exe() + opts + quote(dir / "b") + " --until-step 60 --restart");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Step 60 is no Euler step and no Shepard step: the t_{n-1} state is in the checkpoint.
+  EXPECT_EQ(io::read_checkpoint(dir / "b/out/checkpoint.h5").state.arrays.count("verlet_density"),
+            1u);
+  expect_bit_identical(dir / "a/out/checkpoint.h5", dir / "b/out/checkpoint.h5");
+  EXPECT_EQ(sphworks::test::read_text(dir / "a/out/probes.csv"),
+            sphworks::test::read_text(dir / "b/out/probes.csv"));
 }

@@ -80,13 +80,15 @@ double mass_of(const ParticleSet& ps) {
 
 }  // namespace
 
-TEST(Conservation, LinearMomentumPeriodicBox) {
+static void check_linear_momentum(TimeScheme scheme_kind) {
   const int n = 10;
   const double dr = 0.01, L = n * dr;
   Settings s = base_settings(dr, Vec3::Zero(), Vec3::Constant(L));
   s.domain.faces.fill(FacePolicy::Periodic);
   s.physics.artificial_viscosity = 0.05;
   s.physics.diffusion = Diffusion::Molteni;
+  s.time.scheme = scheme_kind;
+  if (scheme_kind == TimeScheme::Verlet) s.time.cfl = 0.5;  // leapfrog: half the stable step
   SimState st = block(n, dr, 1000);
   // A smooth, non-uniform velocity field with a net drift: every pair term is exercised.
   for (std::size_t i = 0; i < st.particles.size(); ++i) {
@@ -114,6 +116,11 @@ TEST(Conservation, LinearMomentumPeriodicBox) {
   EXPECT_EQ(mass_of(st.particles), m0);
   EXPECT_EQ(st.particles.size(), static_cast<std::size_t>(n * n * n));
 }
+
+TEST(Conservation, LinearMomentumPeriodicBox) { check_linear_momentum(TimeScheme::Symplectic); }
+
+// Verlet: u_{n+1} - u_{n-1} and the Euler steps are sums of antisymmetric pair forces too.
+TEST(Conservation, LinearMomentumPeriodicBoxVerlet) { check_linear_momentum(TimeScheme::Verlet); }
 
 TEST(Conservation, AngularMomentumRotatingDroplet) {
   const int n = 12;

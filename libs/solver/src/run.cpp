@@ -77,6 +77,14 @@ io::CheckpointState to_checkpoint(const SimState& st, const LoopState& ls, const
   }
   c.arrays["snapshot_times"] = times;
   c.arrays["snapshot_counts"] = counts;
+  // Verlet's t_{n-1} state, in the particles' storage order (absent: the next step is Euler).
+  if (!st.density_prev.empty()) {
+    c.arrays["verlet_density"] = st.density_prev;
+    std::vector<double> u(3 * st.velocity_prev.size());
+    for (std::size_t i = 0; i < st.velocity_prev.size(); ++i)
+      for (int k = 0; k < 3; ++k) u[3 * i + k] = st.velocity_prev[i][k];
+    c.arrays["verlet_velocity"] = std::move(u);
+  }
   return c;
 }
 
@@ -213,6 +221,17 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
     for (std::size_t i = 0; i < times.size() && i < counts.size(); ++i)
       ls.snapshots.push_back({snapshot_name(static_cast<int>(i)), times[i],
                               static_cast<std::uint64_t>(counts[i]), s.output.fields});
+    if (const auto it = c.arrays.find("verlet_density"); it != c.arrays.end()) {
+      const auto u = need(c.arrays, "verlet_velocity", ckpt_path);
+      const std::size_t n = st.particles.size();
+      if (it->second.size() != n || u.size() != 3 * n)
+        throw InputError(input_message(ckpt_path.string(), "/checkpoint/verlet_density",
+                                       "does not hold one entry per particle",
+                                       "the checkpoint is damaged; restart without --restart"));
+      st.density_prev = it->second;
+      st.velocity_prev.resize(n);
+      for (std::size_t i = 0; i < n; ++i) st.velocity_prev[i] = Vec3(u[3 * i], u[3 * i + 1], u[3 * i + 2]);
+    }
     log.info("restart from ", ckpt_path.string(), " at step ", st.step, ", t = ", st.time, " s");
   } else {
     prepare_output_dir(out);

@@ -39,14 +39,18 @@ const std::map<std::string, PresetTable>& presets() {
         {"solver.delta", "0.1"}, {"solver.shepard_every", "0"}, {"solver.shifting", "true"},
         {"solver.kernel_correction", "false"}, {"solver.boundary", "\"adami\""}}},
       // DualSPHysics's default dam break: cubic spline with h = sqrt(3) dr (coefh = 1),
-      // artificial viscosity 0.1 and no laminar term, Fourtakas delta 0.1, c0 = 20 sqrt(gH).
+      // artificial viscosity 0.1 and no laminar term, Fourtakas delta 0.1, c0 = 20 sqrt(gH),
+      // and its default time update, Verlet with an Euler step every 40, with its CFL 0.2 on
+      // h/U: cfl 0.5 of eq. 25's 0.4 h/U (the leapfrog pairing is stable to half the step of
+      // the symplectic order: omega dt < 1 against < 2).
       {"dualsphysics",
        {{"solver.kernel", "\"cubic\""}, {"solver.alpha", "1.7320508075688772"},
         {"solver.c0", "0"}, {"solver.sound_speed_factor", "20"},
         {"solver.laminar_factor", "0"}, {"solver.artificial_viscosity", "0.1"},
         {"solver.density_diffusion", "\"fourtakas\""}, {"solver.delta", "0.1"},
         {"solver.shepard_every", "0"}, {"solver.shifting", "false"},
-        {"solver.kernel_correction", "false"}, {"solver.boundary", "\"dynamic\""}}},
+        {"solver.kernel_correction", "false"}, {"solver.boundary", "\"dynamic\""},
+        {"solver.time_scheme", "\"verlet\""}, {"solver.cfl", "0.5"}}},
       {"none", {}},
   };
   return p;
@@ -137,8 +141,11 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
     ph.hydrostatic_level = cfg.real("fluid.hydrostatic_level");
   }
 
+  s.time.scheme =
+      r.string("solver.time_scheme") == "verlet" ? TimeScheme::Verlet : TimeScheme::Symplectic;
+  s.time.verlet_euler_every = static_cast<int>(cfg.integer("solver.verlet_euler_every"));
   s.time.dt_fixed = cfg.real("solver.dt");
-  s.time.cfl = cfg.real("solver.cfl");
+  s.time.cfl = r.real("solver.cfl");
   s.time.dt_min = cfg.real("solver.dt_min");
   s.time.t_end = cfg.real("solver.t_end");
   s.threads = static_cast<int>(cfg.integer("solver.threads"));
@@ -240,7 +247,11 @@ std::string describe(const Settings& s) {
     << (p.diffusion == Diffusion::None ? "" : " (delta " + std::to_string(p.delta) + ")")
     << ", Shepard every " << p.shepard_every << ", shifting " << (p.shifting ? "on" : "off")
     << ", kernel correction " << (p.kernel_correction ? "on" : "off") << ", walls "
-    << (p.boundary == Boundary::Adami ? "adami" : "dynamic") << "; dt "
+    << (p.boundary == Boundary::Adami ? "adami" : "dynamic") << "; "
+    << (s.time.scheme == TimeScheme::Verlet
+            ? "verlet (Euler every " + std::to_string(s.time.verlet_euler_every) + ")"
+            : std::string("symplectic"))
+    << ", dt "
     << (s.time.dt_fixed > 0 ? std::to_string(s.time.dt_fixed) + " s fixed" : "eq. 25 every step")
     << ", to t = " << s.time.t_end << " s";
   return o.str();

@@ -24,6 +24,15 @@ namespace sphworks::solver {
 
 namespace {
 
+// v[i] = v[order[i]] for every i of order (the particles' permute, for a side array); tmp is
+// reused storage.
+template <class T>
+void gather(std::vector<T>& v, std::span<const std::size_t> order, std::vector<T>& tmp) {
+  tmp.resize(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = v[order[i]];
+  v.swap(tmp);
+}
+
 double support_of(const Settings& s) {
   return sph::with_kernel(s.physics.kernel, s.h(), [](const auto& k) { return k.support(); });
 }
@@ -75,7 +84,7 @@ std::string position_text(const Vec3& x) {
 }  // namespace
 
 Wcsph::Wcsph(const Settings& settings, const SimState& initial)
-    : settings_(settings), grid_(grid_box(settings, initial), support_of(settings)) {
+    : settings_(settings), grid_(grid_box(settings, initial), support_of(settings), 2) {
   for (std::int32_t b : initial.particles.body) num_bodies_ = std::max(num_bodies_, b + 1);
   const PhysicsSettings& ph = settings_.physics;
   laminar_factor_ = ph.laminar_factor;
@@ -179,6 +188,14 @@ void Wcsph::prepare(SimState& st) {
                            " is outside the solver's box (internal error)",
                        st.step, r.outside_ids.front());
   const std::size_t n = ps.size();
+  if (st.density_prev.size() == n && st.velocity_prev.size() == n) {
+    // drho_ and u_new_ are free until advance() fills them: no extra buffer per particle.
+    gather(st.density_prev, grid_.order(), drho_);
+    gather(st.velocity_prev, grid_.order(), u_new_);
+  } else {
+    st.density_prev.clear();
+    st.velocity_prev.clear();
+  }
   sph::with_kernel(ph.kernel, settings_.h(), [&](const auto& kernel) {
     if (ph.shepard_every > 0 && st.step > 0 && st.step % ph.shepard_every == 0) {
       scratch_.resize(n);
@@ -187,6 +204,9 @@ void Wcsph::prepare(SimState& st) {
       for (std::size_t i = 0; i < n; ++i)
         if (ps.kind[i] == Kind::Fluid) ps.density[i] = scratch_[i];
       ++st.counters.shepard;
+      // Verlet's t_{n-1} density is not filtered: the next step is an Euler step.
+      st.density_prev.clear();
+      st.velocity_prev.clear();
     }
     equation_of_state(st);
     if (ph.boundary == Boundary::Adami) {
@@ -312,15 +332,43 @@ StepInfo Wcsph::advance(SimState& st) {
       rho_h_[i] = sph::hydrostatic_density(eos, g, st.hydrostatic_level - up.dot(ps.position[i]));
   }
 
+  // Verlet: one pass with the velocities at t_n; an Euler step every N steps and whenever the
+  // t_{n-1} state is missing (t = 0, after a Shepard filter or a change of particle count).
+  const bool verlet = settings_.time.scheme == TimeScheme::Verlet;
+  const bool euler = !verlet || st.density_prev.size() != n || st.velocity_prev.size() != n ||
+                     st.step % settings_.time.verlet_euler_every == 0;
+
+  p_rho2_.resize(n);
+  vol_.resize(n);
+  {
+    const auto ni = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) num_threads(spatial::detail::thread_count(settings_.threads))
+    for (std::ptrdiff_t i = 0; i < ni; ++i) {
+      const double rho = ps.density[i];
+      p_rho2_[i] = ps.pressure[i] / (rho * rho);
+      vol_[i] = ps.mass[i] / rho;
+    }
+  }
+
   sph::with_kernel(ph.kernel, h, [&](const auto& kernel) {
+    using K = std::decay_t<decltype(kernel)>;
     const double R = kernel.support();
-    detail::MomentumFunctor<std::decay_t<decltype(kernel)>> mom{
+    detail::MomentumFunctor<K> mom{
         kernel, mp, ps.kind.data(),
         ph.boundary == Boundary::Adami ? u_visc_.data() : ps.velocity.data(), ps.density.data(),
-        ps.pressure.data(),
+        ps.pressure.data(), p_rho2_.data(),
         ps.mass.data(), ph.kernel_correction ? kgc_.data() : nullptr, force_.data(), visc_.data(),
         ps.normal.data(), wall_slot_.data(), wall_d2_.data()};
-    spatial::for_each_pair_parallel(grid_, ps.position, R, mom, settings_.threads);
+    detail::ContinuityFunctor<K> con{
+        kernel, ps.kind.data(), verlet ? ps.velocity.data() : u_new_.data(), ps.density.data(),
+        ps.mass.data(), vol_.data(), ph.diffusion != Diffusion::None, 2.0 * ph.delta * h * st.c0,
+        sph::eta2_of(h), fourtakas ? rho_h_.data() : nullptr, drho_.data()};
+    if (verlet) {
+      detail::MomentumContinuityFunctor<K> both{mom, con};
+      spatial::for_each_pair_parallel(grid_, ps.position, R, both, settings_.threads);
+    } else {
+      spatial::for_each_pair_parallel(grid_, ps.position, R, mom, settings_.threads);
+    }
 
     // Accelerations at t_n and the time step.
     for (std::size_t i = 0; i < n; ++i) {
@@ -350,7 +398,8 @@ StepInfo Wcsph::advance(SimState& st) {
         u_new_[i] = ps.velocity[i];
         continue;
       }
-      u_new_[i] = ps.velocity[i] + dt * (force_[i] / ps.mass[i] + ph.gravity);
+      const Vec3 a = force_[i] / ps.mass[i] + ph.gravity;
+      u_new_[i] = euler ? Vec3(ps.velocity[i] + dt * a) : Vec3(st.velocity_prev[i] + (2 * dt) * a);
       if (!u_new_[i].allFinite()) {
         std::ostringstream o;
         o << "step " << st.step << ", t = " << st.time << " s: fluid particle " << ps.id[i]
@@ -360,11 +409,7 @@ StepInfo Wcsph::advance(SimState& st) {
       }
     }
 
-    detail::ContinuityFunctor<std::decay_t<decltype(kernel)>> con{
-        kernel, ps.kind.data(), u_new_.data(), ps.density.data(), ps.mass.data(),
-        ph.diffusion != Diffusion::None, 2.0 * ph.delta * h * st.c0, sph::eta2_of(h),
-        fourtakas ? rho_h_.data() : nullptr, drho_.data()};
-    spatial::for_each_pair_parallel(grid_, ps.position, R, con, settings_.threads);
+    if (!verlet) spatial::for_each_pair_parallel(grid_, ps.position, R, con, settings_.threads);
   });
 
   body_force_ = sum_body_forces(ps, force_, num_bodies_);
@@ -372,10 +417,20 @@ StepInfo Wcsph::advance(SimState& st) {
   // Check everything before writing anything.
   const double dt = info.dt;
   const DomainSettings& dom = settings_.domain;
+  // The new density, and a fluid particle's displacement: symplectic dt u_{n+1}; Verlet
+  // dt u_n + dt^2/2 a_n (Verlet's position update, DualSPHysics's too).
+  const auto density_new = [&](std::size_t i) {
+    return euler ? ps.density[i] + dt * drho_[i] : st.density_prev[i] + (2 * dt) * drho_[i];
+  };
+  const auto displacement = [&](std::size_t i) -> Vec3 {
+    if (!verlet) return dt * u_new_[i];
+    const Vec3 a = force_[i] / ps.mass[i] + ph.gravity;
+    return dt * ps.velocity[i] + (0.5 * dt * dt) * a;
+  };
   leaving_.clear();
   fix_.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    const double rho = ps.density[i] + dt * drho_[i];
+    const double rho = density_new(i);
     if (!(rho > 0) || !std::isfinite(rho)) {
       std::ostringstream o;
       o << "step " << st.step << ", t = " << st.time << " s: " << kind_name(ps.kind[i])
@@ -384,7 +439,7 @@ StepInfo Wcsph::advance(SimState& st) {
       throw GuardFailure(o.str(), st.step, ps.id[i]);
     }
     if (ps.kind[i] != Kind::Fluid) continue;
-    Vec3 x = ps.position[i] + dt * u_new_[i];
+    Vec3 x = ps.position[i] + displacement(i);
     if (ph.shifting && !shift_.empty()) x += shift_[i];
     // The wall constraint (docs/wcsph.md): a fluid particle may not come closer than kWallGap dr
     // to the plane of a nearby wall particle (its normal points into the fluid), nor pass
@@ -455,13 +510,24 @@ StepInfo Wcsph::advance(SimState& st) {
 
   // Commit.
   const auto ni = static_cast<std::ptrdiff_t>(n);
+  if (verlet) {
+    st.density_prev.resize(n);
+    st.velocity_prev.resize(n);
+  }
 #pragma omp parallel for schedule(static) num_threads(spatial::detail::thread_count(settings_.threads))
   for (std::ptrdiff_t i = 0; i < ni; ++i) {
-    ps.density[i] += dt * drho_[i];
-    if (ps.kind[i] != Kind::Fluid) continue;
-    ps.velocity[i] = u_new_[i];
-    ps.position[i] += dt * u_new_[i];
-    if (ph.shifting && !shift_.empty()) ps.position[i] += shift_[i];
+    const double rho = density_new(i);
+    if (ps.kind[i] == Kind::Fluid) {
+      const Vec3 dx = displacement(i);
+      if (verlet) st.velocity_prev[i] = ps.velocity[i];
+      ps.velocity[i] = u_new_[i];
+      ps.position[i] += dx;
+      if (ph.shifting && !shift_.empty()) ps.position[i] += shift_[i];
+    } else if (verlet) {
+      st.velocity_prev[i] = ps.velocity[i];
+    }
+    if (verlet) st.density_prev[i] = ps.density[i];
+    ps.density[i] = rho;
   }
   for (const auto& [i, x] : fix_) ps.position[i] = x;
   st.counters.constrained += info.constrained;
@@ -478,6 +544,10 @@ StepInfo Wcsph::advance(SimState& st) {
       keep_.push_back(i);
     }
     ps.permute(keep_);
+    if (verlet) {  // drho_ and u_new_ are spent: their storage serves the gather
+      gather(st.density_prev, keep_, drho_);
+      gather(st.velocity_prev, keep_, u_new_);
+    }
     const auto gone = static_cast<std::int64_t>(leaving_.size());
     info.deleted += gone;
     st.counters.deleted_open += gone;

@@ -27,6 +27,7 @@ struct MomentumFunctor {
   const Vec3* u;
   const double* rho;
   const double* p;
+  const double* p_rho2;      // p / rho^2 per particle (the pressure bracket's halves)
   const double* m;
   const Eigen::Matrix3d* L;  // null: no correction
   Vec3* force;
@@ -65,26 +66,43 @@ struct MomentumFunctor {
     }
   }
 
-  void operator()(std::size_t a, std::size_t b, const Vec3& r_ab, double r2) const {
+  [[gnu::always_inline]] void operator()(std::size_t a, std::size_t b, const Vec3& r_ab,
+                                         double r2) const {
     if (kind[a] != Kind::Fluid && kind[b] != Kind::Fluid) return;
+    walls(a, b, r2);
+    if (!(r2 > 0)) return;
+    const double r = std::sqrt(r2);
+    pair(a, b, r_ab, r2, (kernel.dW(r) / r) * r_ab, 1.0 / (r2 + mp.eta2()));
+  }
+
+  /// The wall slots of a fluid-wall pair (any pair with a fluid particle may be passed).
+  [[gnu::always_inline]] void walls(std::size_t a, std::size_t b, double r2) const {
     if (kind[a] == Kind::Fluid && kind[b] == Kind::Wall)
       remember_wall(a, b, r2);
     else if (kind[b] == Kind::Fluid && kind[a] == Kind::Wall)
       remember_wall(b, a, r2);
-    if (!(r2 > 0)) return;
-    const double r = std::sqrt(r2);
-    const Vec3 gw = (kernel.dW(r) / r) * r_ab;
+  }
+
+  /// The forces of a pair with at least one fluid particle, r2 > 0, gw = grad_a W_ab,
+  /// inv = 1/(r2 + eta2). The terms of sph/wcsph_terms.hpp with the divisions shared (one
+  /// 1/(r2 + eta2), one 1/(rho_a + rho_b) per pair; p/rho^2 per particle).
+  [[gnu::always_inline]] void pair(std::size_t a, std::size_t b, const Vec3& r_ab, double r2,
+                                   const Vec3& gw, double inv) const {
     const Vec3 u_ab = u[a] - u[b];
     const double ur = u_ab.dot(r_ab);
     // Fluid-boundary pairs: a fluid particle in tension is not pulled into the wall (its
     // pressure counts from 0 there; the wall's is >= 0 already). Still antisymmetric in a, b.
-    const bool mixed = kind[a] != kind[b] && (kind[a] == Kind::Fluid || kind[b] == Kind::Fluid);
-    const double pa = mixed ? std::max(p[a], 0.0) : p[a];
-    const double pb = mixed ? std::max(p[b], 0.0) : p[b];
-    const double pres = sph::pressure_pair(pa, rho[a], pb, rho[b]);
+    const bool mixed = kind[a] != kind[b];  // one of them is fluid (the caller checked)
+    const double pres = mixed ? sph::pressure_pair(std::max(p[a], 0.0), rho[a],
+                                                   std::max(p[b], 0.0), rho[b])
+                              : p_rho2[a] + p_rho2[b];
     double visc_term = 0;
-    if (mp.nu != 0) visc_term += sph::laminar_pair(mp, rho[a], rho[b], ur, r2);
-    if (mp.alpha_av != 0) visc_term += sph::artificial_pair(mp, rho[a], rho[b], ur, r2);
+    if (mp.nu != 0 || mp.alpha_av != 0) {
+      const double urx = ur * inv / (rho[a] + rho[b]);  // (u.r)/((r^2+eta^2)(rho_a+rho_b))
+      if (mp.nu != 0) visc_term -= (mp.visc_factor * mp.nu) * urx;
+      if (mp.alpha_av != 0 && ur < 0) visc_term -= (2 * mp.alpha_av * mp.c0 * mp.h) * urx;
+    }
+    (void)r2;
     const double mm = m[a] * m[b];
     Vec3 F;
     if (L) {
@@ -95,7 +113,7 @@ struct MomentumFunctor {
     }
     force[a] += F;
     force[b] -= F;
-    const double mu = mp.h * std::abs(ur) / (r2 + mp.eta2());
+    const double mu = mp.h * std::abs(ur) * inv;
     visc[a] = std::max(visc[a], mu);
     visc[b] = std::max(visc[b], mu);
   }
@@ -110,29 +128,60 @@ struct ContinuityFunctor {
   const Vec3* u;
   const double* rho;
   const double* m;
+  const double* vol;  // m / rho per particle
   bool diffusion;
   double diff_coef;  // 2 delta h c0
   double eta2;
   const double* rho_h;
   double* drho;
 
-  void operator()(std::size_t a, std::size_t b, const Vec3& r_ab, double r2) const {
-    const bool fa = kind[a] == Kind::Fluid, fb = kind[b] == Kind::Fluid;
-    if (!fa && !fb) return;
+  [[gnu::always_inline]] void operator()(std::size_t a, std::size_t b, const Vec3& r_ab,
+                                         double r2) const {
+    if (kind[a] != Kind::Fluid && kind[b] != Kind::Fluid) return;
     if (!(r2 > 0)) return;
     const double r = std::sqrt(r2);
-    const Vec3 gw = (kernel.dW(r) / r) * r_ab;
+    pair(a, b, r_ab, r2, (kernel.dW(r) / r) * r_ab, 1.0 / (r2 + eta2));
+  }
+
+  /// The density rates of a pair with at least one fluid particle, r2 > 0, gw = grad_a W_ab,
+  /// inv = 1/(r2 + eta2).
+  [[gnu::always_inline]] void pair(std::size_t a, std::size_t b, const Vec3& r_ab, double r2,
+                                   const Vec3& gw, double inv) const {
+    (void)r2;
+    const bool fa = kind[a] == Kind::Fluid, fb = kind[b] == Kind::Fluid;
     const double s = (u[a] - u[b]).dot(gw);
     double da = m[b] * s, db = m[a] * s;
     if (diffusion && fa && fb) {
       double psi = rho[a] - rho[b];
       if (rho_h) psi -= rho_h[a] - rho_h[b];
-      const double f = diff_coef * psi * r_ab.dot(gw) / (r2 + eta2);
-      da += (m[b] / rho[b]) * f;
-      db -= (m[a] / rho[a]) * f;
+      const double f = diff_coef * psi * r_ab.dot(gw) * inv;
+      da += vol[b] * f;
+      db -= vol[a] * f;
     }
     drho[a] += da;
     drho[b] += db;
+  }
+};
+
+/// Verlet's single pass: the momentum terms and the continuity (with delta-SPH) of one pair,
+/// both from the state at t_n, sharing r and grad W. The continuity part sees the velocities
+/// of `con.u` (the particles' own: walls at rest), the viscous terms those of `mom.u`.
+template <class Kernel>
+struct MomentumContinuityFunctor {
+  MomentumFunctor<Kernel> mom;
+  ContinuityFunctor<Kernel> con;
+
+  [[gnu::always_inline]] void operator()(std::size_t a, std::size_t b, const Vec3& r_ab,
+                                         double r2) const {
+    const Kind* kind = mom.kind;
+    if (kind[a] != Kind::Fluid && kind[b] != Kind::Fluid) return;
+    mom.walls(a, b, r2);
+    if (!(r2 > 0)) return;
+    const double r = std::sqrt(r2);
+    const Vec3 gw = (mom.kernel.dW(r) / r) * r_ab;
+    const double inv = 1.0 / (r2 + con.eta2);
+    mom.pair(a, b, r_ab, r2, gw, inv);
+    con.pair(a, b, r_ab, r2, gw, inv);
   }
 };
 

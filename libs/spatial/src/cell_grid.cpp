@@ -14,10 +14,13 @@ namespace {
 constexpr const char* kAxisName[3] = {"x", "y", "z"};
 }
 
-CellGrid::CellGrid(const Box& box, double min_edge) : box_(box) {
-  if (!(min_edge > 0) || !std::isfinite(min_edge))
-    throw Error("CellGrid: the minimum cell edge must be positive and finite, got " +
-                std::to_string(min_edge));
+CellGrid::CellGrid(const Box& box, double min_radius, int reach) : box_(box), reach_(reach) {
+  if (!(min_radius > 0) || !std::isfinite(min_radius))
+    throw Error("CellGrid: the radius must be positive and finite, got " +
+                std::to_string(min_radius));
+  if (reach < 1 || reach > kMaxReach)
+    throw Error("CellGrid: the reach must be 1 or 2, got " + std::to_string(reach));
+  const double min_edge = min_radius / reach;
   double cells_total = 1;
   for (int k = 0; k < 3; ++k) {
     const double L = box.hi[k] - box.lo[k];
@@ -29,11 +32,12 @@ CellGrid::CellGrid(const Box& box, double min_edge) : box_(box) {
     if (nd > 1e9) nd = 1e9;
     int n = std::max(1, static_cast<int>(nd));
     while (n > 1 && L / n < min_edge * (1 - kEdgeTolerance)) --n;
-    if (box.periodic[k] && n < 3)
+    if (box.periodic[k] && n < 2 * reach + 1)
       throw Error(std::string("CellGrid: periodic axis ") + kAxisName[k] + " of length " +
                   std::to_string(L) + " holds " + std::to_string(n) +
-                  " cell(s) of edge >= " + std::to_string(min_edge) +
-                  "; a periodic axis needs at least 3 (make the period at least 3 kernel supports)");
+                  " cell(s) of edge >= " + std::to_string(min_edge) + "; a periodic axis needs at least " +
+                  std::to_string(2 * reach + 1) + " (make the period at least " +
+                  (reach == 1 ? std::string("3 kernel supports") : std::string("2.5 kernel supports")) + ")");
     length_[k] = L;
     cells_world_[k] = n;
     edge_[k] = L / n;
@@ -45,7 +49,7 @@ CellGrid::CellGrid(const Box& box, double min_edge) : box_(box) {
                 " cells exceed the 2^32 - 2 limit; use a smaller box or a larger cell edge");
   num_cells_ = static_cast<std::size_t>(cells_total);
   min_edge_ = std::min({edge_[0], edge_[1], edge_[2]});
-  max_radius_ = std::max(min_edge_, min_edge);
+  max_radius_ = std::max(reach * min_edge_, min_radius);
 
   // Slowest grid axis: the world axis with most cells (ties: the later axis).
   int slow = 2;
@@ -57,11 +61,16 @@ CellGrid::CellGrid(const Box& box, double min_edge) : box_(box) {
   axis_[2] = slow;
   for (int gi = 0; gi < 3; ++gi) n_[gi] = cells_world_[axis_[gi]];
 
-  // One layer per slab; an even slab count on a periodic g2 (the last slab's +1 layer wraps to
-  // slab 0, which must then be in the other phase).
+  // `reach` layers per slab, so that a slab's half stencil reaches the next slab only (a
+  // thinner last slab is merged into the one before: on a periodic g2 the stencil would
+  // otherwise jump over it into slab 0); an even slab count on a periodic g2 (the last slab's
+  // stencil wraps to slab 0, which must then be in the other phase).
   const int n2 = n_[2];
-  for (int l = 0; l <= n2; ++l) slab_layers_.push_back(l);
-  if (periodic_g(2) && n2 % 2 == 1) slab_layers_.erase(slab_layers_.end() - 2);
+  for (int l = 0; l < n2; l += reach) slab_layers_.push_back(l);
+  if (slab_layers_.size() > 1 && n2 - slab_layers_.back() < reach) slab_layers_.pop_back();
+  slab_layers_.push_back(n2);
+  const std::size_t slabs = slab_layers_.size() - 1;
+  if (periodic_g(2) && slabs % 2 == 1) slab_layers_.erase(slab_layers_.end() - 2);
 }
 
 CellGrid::Index CellGrid::cell_of(const Vec3& x) const {

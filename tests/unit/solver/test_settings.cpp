@@ -45,6 +45,10 @@ TEST(SolverSettings, PresetsFillTheirKeys) {
   EXPECT_EQ(dsph.physics.laminar_factor, 0);
   EXPECT_EQ(dsph.physics.sound_speed_factor, 20);
   EXPECT_EQ(dsph.physics.delta, 0.1);
+  EXPECT_EQ(dsph.time.scheme, TimeScheme::Verlet);
+  EXPECT_EQ(dsph.time.verlet_euler_every, 40);
+  EXPECT_EQ(dsph.time.cfl, 0.5);
+  EXPECT_EQ(rec.time.scheme, TimeScheme::Symplectic);
 
   const Settings none = from({"solver.preset=\"none\""});
   EXPECT_EQ(none.physics.diffusion, Diffusion::None);

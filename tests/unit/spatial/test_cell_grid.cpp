@@ -64,6 +64,15 @@ TEST(CellGrid, RefusesBadGeometry) {
                sphworks::Error);
   EXPECT_THROW(CellGrid(make_box(Vec3(0, 0, 0), Vec3(1e6, 1e6, 1e6), false, false, false), 1.0),
                sphworks::Error);  // 1e18 cells
+  // Reach 2: cells of half the radius; a periodic axis needs 5 of them.
+  EXPECT_THROW(CellGrid(make_box(Vec3(0, 0, 0), Vec3(2.4, 10, 10), true, false, false), 1.0, 2),
+               sphworks::Error);  // 4 cells of 0.6
+  const CellGrid g2(make_box(Vec3(0, 0, 0), Vec3(2.5, 10, 10), true, false, false), 1.0, 2);
+  EXPECT_EQ(g2.cells(0), 5);
+  EXPECT_DOUBLE_EQ(g2.edge(0), 0.5);
+  EXPECT_DOUBLE_EQ(g2.max_radius(), 1.0);
+  EXPECT_THROW(CellGrid(make_box(Vec3(0, 0, 0), Vec3(1, 1, 1), false, false, false), 1.0, 3),
+               sphworks::Error);
 }
 
 TEST(CellGrid, SlabsEvenOnPeriodicSlowAxis) {
@@ -78,6 +87,21 @@ TEST(CellGrid, SlabsEvenOnPeriodicSlowAxis) {
     const CellGrid gn(make_box(Vec3(0, 0, 0), Vec3(3, 3, n), true, true, false), 1.0);
     EXPECT_EQ(gn.slab_layers().size(), static_cast<std::size_t>(n + 1));
   }
+  // Reach 2: every slab at least two layers thick (a slab's half stencil must not jump over
+  // the next one), an even count on a periodic slow axis.
+  for (int n = 5; n <= 12; ++n)
+    for (bool periodic : {false, true}) {
+      const CellGrid g(make_box(Vec3(0, 0, 0), Vec3(2, 2, 0.5 * n), false, false, periodic), 1.0,
+                       2);
+      ASSERT_EQ(g.n(2), n);
+      const auto s = g.slab_layers();
+      EXPECT_EQ(s.front(), 0);
+      EXPECT_EQ(s.back(), n);
+      if (periodic) {
+        EXPECT_EQ((s.size() - 1) % 2, 0u) << n;
+      }
+      for (std::size_t k = 0; k + 1 < s.size(); ++k) EXPECT_GE(s[k + 1] - s[k], 2) << n;
+    }
 }
 
 // Shuffled ids and positions: the sorted storage is in (cell, id) order, cell_start is the CSR

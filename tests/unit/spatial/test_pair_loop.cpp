@@ -59,12 +59,12 @@ struct Scene {
 };
 
 Scene make(std::array<int, 3> n, std::array<bool, 3> periodic, double edge, bool lattice,
-           std::size_t npts, unsigned seed) {
+           std::size_t npts, unsigned seed, int reach = 1) {
   Box box;
   box.lo = Vec3(-0.7, 1.3, 0.2);
   for (int k = 0; k < 3; ++k) box.hi[k] = box.lo[k] + n[k] * edge;
   box.periodic = periodic;
-  Scene s{CellGrid(box, edge), {}};
+  Scene s{CellGrid(box, reach * edge, reach), {}};
   for (int k = 0; k < 3; ++k) EXPECT_EQ(s.grid.cells(k), n[k]);
   std::vector<Vec3> p;
   std::mt19937_64 rng(seed);
@@ -111,18 +111,24 @@ class PairLoopPeriodic : public ::testing::TestWithParam<std::array<bool, 3>> {}
 
 TEST_P(PairLoopPeriodic, MatchesBruteForce) {
   const std::array<bool, 3> m = GetParam();
-  const std::array<std::array<int, 3>, 5> shapes = {{{3, 4, 5}, {5, 3, 4}, {4, 5, 3}, {3, 3, 3},
-                                                     {12, 3, 10}}};
+  // Reach 1 (cells one radius wide) and reach 2 (half a radius, 5^3 stencil; a periodic axis
+  // needs 5 cells).
+  const std::array<std::array<int, 3>, 5> shapes1 = {{{3, 4, 5}, {5, 3, 4}, {4, 5, 3}, {3, 3, 3},
+                                                      {12, 3, 10}}};
+  const std::array<std::array<int, 3>, 5> shapes2 = {{{5, 6, 7}, {7, 5, 6}, {6, 7, 5}, {5, 5, 5},
+                                                      {12, 5, 10}}};
   int configs = 0;
   std::vector<Pair> want, got, both;
   std::vector<std::vector<Pair>> per;
-  for (const auto& n : shapes)
+  for (int reach : {1, 2})
+  for (const auto& n : reach == 1 ? shapes1 : shapes2)
     for (bool lattice : {false, true}) {
       const std::size_t npts = std::max<std::size_t>(700, 6 * n[0] * n[1] * n[2]);
-      const Scene s = make(n, m, 0.9, lattice, npts, 11u + configs);
+      const Scene s = make(n, m, 0.9, lattice, npts, 11u + configs, reach);
       for (double frac : {1.0, 0.6}) {
-        const double radius = frac * s.grid.min_edge();
-        const std::string what = "cells " + std::to_string(n[0]) + "x" + std::to_string(n[1]) +
+        const double radius = frac * reach * s.grid.min_edge();
+        const std::string what = "reach " + std::to_string(reach) + " cells " +
+                                 std::to_string(n[0]) + "x" + std::to_string(n[1]) +
                                  "x" + std::to_string(n[2]) + " periodic " +
                                  std::to_string(m[0]) + std::to_string(m[1]) +
                                  std::to_string(m[2]) + (lattice ? " lattice" : " random") +
@@ -169,7 +175,7 @@ TEST_P(PairLoopPeriodic, MatchesBruteForce) {
       }
       ++configs;
     }
-  EXPECT_EQ(configs, 10);
+  EXPECT_EQ(configs, 20);
 }
 
 INSTANTIATE_TEST_SUITE_P(Axes, PairLoopPeriodic,
@@ -248,14 +254,22 @@ TEST(PairLoop, SymmetricAccumulationIsExactDeterministicAndConserving) {
   // non-periodic one, and a larger mixed box.
   const std::array<std::array<int, 3>, 5> shapes = {{{3, 3, 3}, {3, 3, 4}, {4, 3, 5}, {3, 4, 7},
                                                      {5, 4, 6}}};
+  // Reach 2: slabs of two layers; 5, 6, 7 and 9 periodic layers give 2, 2 (merged), 2 (merged)
+  // and 4 slabs.
+  const std::array<std::array<int, 3>, 4> shapes2 = {{{5, 5, 5}, {5, 5, 6}, {5, 6, 7}, {6, 5, 9}}};
   const std::array<std::array<bool, 3>, 3> masks = {
       {{true, true, true}, {false, false, false}, {true, false, true}}};
-  for (const auto& n : shapes)
+  std::vector<std::pair<int, std::array<int, 3>>> cases;
+  for (const auto& n : shapes) cases.push_back({1, n});
+  for (const auto& n : shapes2) cases.push_back({2, n});
+  for (const auto& [reach, n] : cases)
     for (const auto& m : masks) {
-      const Scene s = make(n, m, 1.0, false, 40 * n[0] * n[1] * n[2], 17);
+      const double edge = 1.0 / reach;
+      const Scene s = make(n, m, edge, false, 40 * n[0] * n[1] * n[2] / (reach * reach), 17, reach);
       const double radius = 1.0;
       const double R2 = radius * radius;
-      const std::string what = "cells " + std::to_string(n[0]) + "x" + std::to_string(n[1]) + "x" +
+      const std::string what = "reach " + std::to_string(reach) + " cells " +
+                               std::to_string(n[0]) + "x" + std::to_string(n[1]) + "x" +
                                std::to_string(n[2]) + " periodic " + std::to_string(m[0]) +
                                std::to_string(m[1]) + std::to_string(m[2]);
       const Sums one = symmetric_sums(s, radius, 1);

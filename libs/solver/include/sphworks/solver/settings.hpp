@@ -44,7 +44,12 @@ struct PhysicsSettings {
   double hydrostatic_level = 0;  ///< m, along -gravity
 };
 
+/// The time update (design §5): symplectic order (two pair passes per step) or Verlet (one).
+enum class TimeScheme { Symplectic, Verlet };
+
 struct TimeSettings {
+  TimeScheme scheme = TimeScheme::Symplectic;
+  int verlet_euler_every = 40;  ///< Verlet: every N-th step is an Euler step
   double dt_fixed = 0;   ///< s; 0: eq. 25 every step
   double cfl = 1;
   double dt_min = 0;     ///< s; 0: 1e-3 of the first step

@@ -5,6 +5,7 @@
 #include "sphworks/io/particle_file.hpp"
 
 #include <cstdint>
+#include <vector>
 
 namespace sphworks::solver {
 
@@ -24,6 +25,10 @@ struct SimState {
   double c0 = 0;              ///< m/s, resolved at t = 0 and kept across restarts
   double hydrostatic_level = 0;  ///< m, elevation of the initial free surface (Fourtakas)
   RunCounters counters;
+  /// Verlet only: velocity and density at t_{n-1}, in the particles' storage order (empty:
+  /// the next step is an Euler step, as at t = 0 and after a Shepard filter).
+  std::vector<Vec3> velocity_prev;
+  std::vector<double> density_prev;
 };
 
 }  // namespace sphworks::solver

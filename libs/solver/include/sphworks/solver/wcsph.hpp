@@ -11,6 +11,9 @@
 //                 u_{n+1}   = u_n + dt a(rho_n, r_n)
 //                 rho_{n+1} = rho_n + dt D(u_{n+1}, r_n)     (second pass, same pairs)
 //                 r_{n+1}   = r_n + dt u_{n+1} (+ shifting)
+//              or, with solver.time_scheme = verlet, ONE pass for forces and density rate
+//              from t_n and u_{n+1} = u_{n-1} + 2 dt a_n, rho_{n+1} = rho_{n-1} + 2 dt D_n,
+//              r_{n+1} = r_n + dt u_n + dt^2/2 a_n (an Euler step every N steps);
 //              and the deletion of fluid particles past an open face (counted).
 //              Nothing is written into the state before every guard has passed: a failed
 //              guard (GuardFailure) leaves the state at t_n, ready for a checkpoint.
@@ -93,7 +96,7 @@ class Wcsph {
   double laminar_factor_ = 0;  // K as applied (calibrated or not)
   std::vector<Vec3> body_force_;
   std::vector<Vec3> force_, u_new_, shift_, u_visc_;
-  std::vector<double> drho_, visc_, rho_h_, scratch_, scratch2_, div_;
+  std::vector<double> drho_, visc_, rho_h_, scratch_, scratch2_, div_, p_rho2_, vol_;
   std::vector<std::uint8_t> surface_;
   std::vector<std::size_t> keep_, leaving_;
   /// Smallest distance of a fluid particle in front of a wall particle's plane, dr.

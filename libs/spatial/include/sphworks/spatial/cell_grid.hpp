@@ -46,10 +46,18 @@ class CellGrid {
  public:
   using Index = std::uint32_t;  ///< cell and particle indices inside the grid (< 2^32 - 1)
 
-  /// Builds the geometry of the grid. Throws sphworks::Error if the box is empty or not finite,
-  /// min_edge is not positive, a periodic axis would hold fewer than 3 cells, or the cell count
+  /// The largest reach: how many cells the stencils span on each side of a cell.
+  static constexpr int kMaxReach = 2;
+
+  /// Builds the geometry of the grid for pair loops up to the radius `min_radius`. With
+  /// `reach` = 1 the cells are at least min_radius wide and a stencil spans 3 x 3 x 3 cells;
+  /// with reach 2 they are at least min_radius/2 wide and it spans 5 x 5 x 5: the candidates
+  /// tested per particle fall from 27 to 15.6 radius^3 (docs/neighbours.md). Throws
+  /// sphworks::Error if the box is empty or not finite, min_radius is not positive, reach is
+  /// not 1 or 2, a periodic axis would hold fewer than 2 reach + 1 cells, or the cell count
   /// exceeds 2^32 - 2.
-  CellGrid(const Box& box, double min_edge);
+  CellGrid(const Box& box, double min_radius, int reach = 1);
+  int reach() const { return reach_; }
 
   const Box& box() const { return box_; }
   /// Period (box length) on world axis k.
@@ -59,10 +67,11 @@ class CellGrid {
   double edge(int k) const { return edge_[k]; }
   /// Smallest cell edge.
   double min_edge() const { return min_edge_; }
-  /// The largest radius the pair loops accept: the smallest edge, or the requested minimum edge
-  /// when round-off made an edge smaller than it by up to kEdgeTolerance (relative). With the
-  /// radius equal to the edge, a pair whose distance is within that tolerance of the radius
-  /// may be missed: kernels and their derivatives vanish there (to ~1e-36 of their peak).
+  /// The largest radius the pair loops accept: reach times the smallest edge, or the requested
+  /// radius when round-off made an edge smaller than radius/reach by up to kEdgeTolerance
+  /// (relative). With the radius equal to reach edges, a pair whose distance is within that
+  /// tolerance of the radius may be missed: kernels and their derivatives vanish there (to
+  /// ~1e-36 of their peak).
   double max_radius() const { return max_radius_; }
   static constexpr double kEdgeTolerance = 1e-12;
   std::size_t num_cells() const { return num_cells_; }
@@ -101,8 +110,9 @@ class CellGrid {
   std::size_t num_sorted() const { return cell_start_.empty() ? 0 : cell_start_.back(); }
 
   /// Layer boundaries along grid axis 2 of the slabs of the parallel symmetric loop (size
-  /// slabs+1, from 0 to n(2)). One layer per slab; when g2 is periodic with an odd layer count
-  /// the last slab has two layers, so the slab count is even (pair_loop.hpp explains why).
+  /// slabs+1, from 0 to n(2)). `reach` layers per slab (the last one takes the remainder);
+  /// when g2 is periodic with an odd slab count the last two slabs are one, so the count is
+  /// even (pair_loop.hpp explains why).
   std::span<const int> slab_layers() const { return slab_layers_; }
 
  private:
@@ -112,6 +122,7 @@ class CellGrid {
   std::array<int, 3> axis_{};  // grid axis -> world axis
   std::array<int, 3> n_{};     // cells along grid axes
   double min_edge_ = 0, max_radius_ = 0;
+  int reach_ = 1;
   std::size_t num_cells_ = 0;
   std::vector<int> slab_layers_;
 

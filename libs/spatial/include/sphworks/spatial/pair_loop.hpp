@@ -43,7 +43,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 
@@ -80,8 +82,8 @@ inline bool neighbour(const CellGrid& g, int gaxis, int i, int d, int& j, double
   return true;
 }
 
-// Appends the cells (i0 + d0, i1 + d1, i2 + d2), d0 = d0_lo..1, as ranges (contiguous cells with
-// the same shift merged). Returns the new count.
+// Appends the cells (i0 + d0, i1 + d1, i2 + d2), d0 = d0_lo..reach, as ranges (contiguous cells
+// with the same shift merged: a row is one range, two where it wraps). Returns the new count.
 inline int add_row(const CellGrid& g, std::span<const CellGrid::Index> cs, std::size_t own, int i0,
                    int i1, int i2, int d0_lo, int d1, int d2, Range* out, int count) {
   int j1, j2;
@@ -90,7 +92,7 @@ inline int add_row(const CellGrid& g, std::span<const CellGrid::Index> cs, std::
   bool have_prev = false;
   std::size_t prev_lin = 0;
   double prev_s0 = 0;
-  for (int d0 = d0_lo; d0 <= 1; ++d0) {
+  for (int d0 = d0_lo; d0 <= g.reach(); ++d0) {
     int j0;
     double s0;
     if (!neighbour(g, 0, i0, d0, j0, s0)) continue;
@@ -115,42 +117,74 @@ inline int add_row(const CellGrid& g, std::span<const CellGrid::Index> cs, std::
   return count;
 }
 
-// The 13 cells of the half stencil of (i0, i1, i2): +1 along g0 in its own row, then the rows
-// (d1, d2) = (+1, 0), (-1, +1), (0, +1), (+1, +1) with d0 = -1..1 (the offsets that follow the
-// own cell in linear order). At most 13 ranges.
+// Ranges of the stencils: a row gives at most two (it wraps once), a reach-2 half stencil has 13
+// rows, a reach-2 full stencil 25.
+inline constexpr int kMaxHalfRanges = 2 * (1 + CellGrid::kMaxReach * (2 * CellGrid::kMaxReach + 2));
+inline constexpr int kMaxFullRanges = 2 * (2 * CellGrid::kMaxReach + 1) * (2 * CellGrid::kMaxReach + 1);
+
+// The half stencil of (i0, i1, i2): the cells of the (2 reach + 1)^3 block that follow the own
+// cell in linear order: d0 = 1..reach in its own row, then the rows d2 = 0, d1 = 1..reach and
+// d2 = 1..reach, d1 = -reach..reach, each with d0 = -reach..reach (reach 1: 13 cells).
 inline int half_stencil(const CellGrid& g, std::span<const CellGrid::Index> cs, int i0, int i1,
                         int i2, Range* out) {
   const std::size_t own = g.linear(i0, i1, i2);
+  const int R = g.reach();
   int n = add_row(g, cs, own, i0, i1, i2, 1, 0, 0, out, 0);
-  n = add_row(g, cs, own, i0, i1, i2, -1, 1, 0, out, n);
-  n = add_row(g, cs, own, i0, i1, i2, -1, -1, 1, out, n);
-  n = add_row(g, cs, own, i0, i1, i2, -1, 0, 1, out, n);
-  n = add_row(g, cs, own, i0, i1, i2, -1, 1, 1, out, n);
+  for (int d1 = 1; d1 <= R; ++d1) n = add_row(g, cs, own, i0, i1, i2, -R, d1, 0, out, n);
+  for (int d2 = 1; d2 <= R; ++d2)
+    for (int d1 = -R; d1 <= R; ++d1) n = add_row(g, cs, own, i0, i1, i2, -R, d1, d2, out, n);
   return n;
 }
 
-// All 27 cells around (i0, i1, i2), own included, rows in linear order. At most 27 ranges.
+// All (2 reach + 1)^3 cells around (i0, i1, i2), own included, rows in linear order.
 inline int full_stencil(const CellGrid& g, std::span<const CellGrid::Index> cs, int i0, int i1,
                         int i2, Range* out) {
   const std::size_t own = g.linear(i0, i1, i2);
+  const int R = g.reach();
   int n = 0;
-  for (int d2 = -1; d2 <= 1; ++d2)
-    for (int d1 = -1; d1 <= 1; ++d1) n = add_row(g, cs, own, i0, i1, i2, -1, d1, d2, out, n);
+  for (int d2 = -R; d2 <= R; ++d2)
+    for (int d1 = -R; d1 <= R; ++d1) n = add_row(g, cs, own, i0, i1, i2, -R, d1, d2, out, n);
+  return n;
+}
+
+// Candidates are filtered in chunks without a branch (an index is written for every candidate,
+// the count advances only for a neighbour): about one candidate in six is a neighbour, so a
+// branch per candidate mispredicts often. The functor then runs over the hits in ascending b,
+// with r_ab recomputed by the same operations: the pairs, their order and their values are
+// those of the plain loop.
+inline constexpr std::size_t kFilterChunk = 64;
+
+template <bool Shifted>
+inline int filter_chunk(const Vec3* pos, const Vec3& xa, std::size_t b0, std::size_t b1,
+                        const Vec3& shift, double R2, std::uint32_t* hit, double* hit_r2) {
+  int n = 0;
+  for (std::size_t b = b0; b < b1; ++b) {
+    Vec3 d = xa - pos[b];
+    if constexpr (Shifted) d -= shift;
+    const double r2 = norm2(d);
+    hit[n] = static_cast<std::uint32_t>(b);
+    hit_r2[n] = r2;
+    n += r2 < R2 ? 1 : 0;
+  }
   return n;
 }
 
 template <bool Swap, bool Shifted, class F>
-inline void pairs_in_range(const Vec3* pos, std::size_t a, const Vec3& xa, const Range& r,
-                           double R2, F& f) {
-  for (std::size_t b = r.begin; b < r.end; ++b) {
-    Vec3 d = xa - pos[b];
-    if constexpr (Shifted) d -= r.shift;
-    const double r2 = norm2(d);
-    if (r2 < R2) {
+inline void pairs_in_range(const Vec3* pos, std::size_t a, const Vec3& xa, std::size_t begin,
+                           std::size_t end, const Vec3& shift, double R2, F& f) {
+  std::uint32_t hit[kFilterChunk];
+  double hit_r2[kFilterChunk];
+  for (std::size_t b0 = begin; b0 < end; b0 += kFilterChunk) {
+    const std::size_t b1 = std::min(end, b0 + kFilterChunk);
+    const int n = filter_chunk<Shifted>(pos, xa, b0, b1, shift, R2, hit, hit_r2);
+    for (int k = 0; k < n; ++k) {
+      const std::size_t b = hit[k];
+      Vec3 d = xa - pos[b];
+      if constexpr (Shifted) d -= shift;
       if constexpr (Swap)
-        f(b, a, Vec3(-d), r2);
+        f(b, a, Vec3(-d), hit_r2[k]);
       else
-        f(a, b, d, r2);
+        f(a, b, d, hit_r2[k]);
     }
   }
 }
@@ -162,24 +196,21 @@ inline void half_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, co
   const std::size_t own = g.linear(i0, i1, i2);
   const std::size_t a0 = cs[own], a1 = cs[own + 1];
   if (a0 == a1) return;
-  Range ranges[13];
+  Range ranges[kMaxHalfRanges];
   const int nr = half_stencil(g, cs, i0, i1, i2, ranges);
+  const Vec3 zero = Vec3::Zero();
   for (std::size_t a = a0; a < a1; ++a) {
     const Vec3 xa = pos[a];
-    for (std::size_t b = a + 1; b < a1; ++b) {
-      const Vec3 d = xa - pos[b];
-      const double r2 = norm2(d);
-      if (r2 < R2) f(a, b, d, r2);
-    }
+    pairs_in_range<false, false>(pos, a, xa, a + 1, a1, zero, R2, f);
     for (int k = 0; k < nr; ++k) {
       const Range& r = ranges[k];
       if (r.begin == r.end) continue;
       if (r.swap) {
-        if (r.shifted) pairs_in_range<true, true>(pos, a, xa, r, R2, f);
-        else pairs_in_range<true, false>(pos, a, xa, r, R2, f);
+        if (r.shifted) pairs_in_range<true, true>(pos, a, xa, r.begin, r.end, r.shift, R2, f);
+        else pairs_in_range<true, false>(pos, a, xa, r.begin, r.end, r.shift, R2, f);
       } else {
-        if (r.shifted) pairs_in_range<false, true>(pos, a, xa, r, R2, f);
-        else pairs_in_range<false, false>(pos, a, xa, r, R2, f);
+        if (r.shifted) pairs_in_range<false, true>(pos, a, xa, r.begin, r.end, r.shift, R2, f);
+        else pairs_in_range<false, false>(pos, a, xa, r.begin, r.end, r.shift, R2, f);
       }
     }
   }
@@ -192,7 +223,7 @@ inline void gather_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, 
   const std::size_t own = g.linear(i0, i1, i2);
   const std::size_t a0 = cs[own], a1 = cs[own + 1];
   if (a0 == a1) return;
-  Range ranges[27];
+  Range ranges[kMaxFullRanges];
   const int nr = full_stencil(g, cs, i0, i1, i2, ranges);
   for (std::size_t a = a0; a < a1; ++a) {
     const Vec3 xa = pos[a];
@@ -293,7 +324,7 @@ void for_each_near(const CellGrid& g, std::span<const Vec3> pos, Vec3 p, double 
   }
   const double R2 = radius * radius;
   const auto cs = g.cell_start();
-  detail::Range ranges[27];
+  detail::Range ranges[detail::kMaxFullRanges];
   const int nr = detail::full_stencil(g, cs, ig[0], ig[1], ig[2], ranges);
   for (int k = 0; k < nr; ++k) {
     const detail::Range& r = ranges[k];
