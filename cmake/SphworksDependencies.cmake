@@ -29,7 +29,7 @@ target_include_directories(sphworks_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
 target_link_libraries(sphworks_gmsh INTERFACE ${GMSH_LIBRARY})
 
 # VTK: only the modules that sphworks uses (writers and readers of the XML formats).
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage FiltersCore)
 
 # Parallel HDF5 as one imported target, its headers marked SYSTEM.
 add_library(sphworks_hdf5 INTERFACE)

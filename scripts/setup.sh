@@ -36,6 +36,7 @@ packages=(
   libeigen3-dev libtomlplusplus-dev libcli11-dev libgtest-dev
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libassimp-dev libgmsh-dev libgdal-dev libvtk9-dev
+  gnuplot-nox
 )
 
 install_packages() {
@@ -95,7 +96,10 @@ case "$action" in
     # Tolerance a quarter of the case's dr = 0.55/12 (docs/post.md: corner ties).
     "$build_dir/apps/sph-post/sph-post" check-walls --tolerance 0.0115 \
       --surfaces "$out/surfaces.h5" "${snaps[@]}"
+    # Probes and forces against the MARIN measurements (PNG, docs/post.md "plot").
+    "$build_dir/apps/sph-post/sph-post" plot "$out" --case "$case_file"
     echo "setup: done. In ParaView open $out/out/particles.xmf (the flow, XDMF Reader),"
-    echo "       $out/walls.vtu and $out/surfaces.vtp; probes and forces: $out/out/*.csv."
+    echo "       $out/walls.vtu and $out/surfaces.vtp; probes and forces: $out/out/*.csv,"
+    echo "       plotted against the MARIN data in $out/post/plots/*.png."
     ;;
 esac

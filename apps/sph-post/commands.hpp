@@ -28,5 +28,13 @@ inline void add_selection_options(CLI::App* command, post::SnapshotSelection& se
 
 /// check-walls: the solver-independent wall-crossing check (cmd_check_walls.cpp).
 Command add_check_walls(CLI::App& app);
+/// plot: PNG plots of probes and forces against reference data (cmd_plot.cpp).
+Command add_plot(CLI::App& app);
+/// pressure-map, discharge, jet: maps and series of a run folder (cmd_<name>.cpp).
+Command add_pressure_map(CLI::App& app);
+Command add_discharge(CLI::App& app);
+Command add_jet(CLI::App& app);
+/// surface: the free surface of each snapshot, .vtp + .pvd (cmd_surface.cpp).
+Command add_surface(CLI::App& app);
 
 }  // namespace sphworks::post_app

@@ -13,6 +13,19 @@ sphworks_test(test_app_post SOURCES test_post.cpp LIBS sphworks::post sphworks::
               LABELS apps TIMEOUT 300)
 add_dependencies(test_app_post sph-post sph-mesh2particles)
 
+sphworks_test(test_app_post_surface SOURCES test_post_surface.cpp
+              LIBS sphworks::io ${VTK_LIBRARIES} LABELS apps TIMEOUT 300)
+add_dependencies(test_app_post_surface sph-post)
+
 sphworks_test(test_app_solve SOURCES test_solve.cpp LIBS sphworks::io sphworks_hdf5
-              LABELS apps TIMEOUT 300)
+              LABELS apps TIMEOUT 900)
 add_dependencies(test_app_solve sph-solve sph-wall sph-mesh2particles)
+
+sphworks_test(test_app_post_maps SOURCES test_post_maps.cpp
+              LIBS sphworks::io sphworks::geometry ${VTK_LIBRARIES} LABELS apps TIMEOUT 300)
+add_dependencies(test_app_post_maps sph-post)
+
+# sph-post plot: gnuplot at run time (Debian gnuplot-nox); the PNGs are read back with VTK.
+sphworks_test(test_app_post_plot SOURCES test_post_plot.cpp LIBS sphworks::io VTK::IOImage
+              LABELS apps TIMEOUT 300)
+add_dependencies(test_app_post_plot sph-post)

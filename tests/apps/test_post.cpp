@@ -19,8 +19,15 @@ fs::path spheric_case() { return sphworks::test::source_dir() / "cases/spheric-t
 }  // namespace
 
 TEST(SphPost, HelpVersionUsage) {
-  EXPECT_EQ(run(post_exe() + " --help").exit_code, 0);
-  EXPECT_EQ(run(post_exe() + " check-walls --help").exit_code, 0);
+  const auto help = run(post_exe() + " --help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* command :
+       {"check-walls", "surface", "pressure-map", "discharge", "jet", "plot"}) {
+    // Listed in the overview and in CLI11's command list, and each has its own help.
+    EXPECT_NE(help.output.find(std::string("sph-post ") + command + " "), std::string::npos)
+        << command << "\n" << help.output;
+    EXPECT_EQ(run(post_exe() + " " + command + " --help").exit_code, 0) << command;
+  }
   const auto v = run(post_exe() + " --version");
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_NE(v.output.find("sph-post 0."), std::string::npos) << v.output;

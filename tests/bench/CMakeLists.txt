@@ -29,3 +29,10 @@ add_test(NAME bench_solve_seed
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_solve_spheric.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} seed)
 set_tests_properties(bench_solve_seed PROPERTIES LABELS bench TIMEOUT 7200)
+
+# One snapshot of ~1 M fluid particles to its free surface (sph-post surface's library path),
+# time per phase on 2 and 1 threads; fails over 10 s on 2 threads.
+add_executable(bench_free_surface bench_free_surface.cpp)
+target_link_libraries(bench_free_surface PRIVATE sphworks::post sphworks::io sphworks::options)
+add_test(NAME bench_free_surface COMMAND bench_free_surface)
+set_tests_properties(bench_free_surface PROPERTIES LABELS bench TIMEOUT 1800)

@@ -227,11 +227,24 @@ void solver_section(ParameterTable& t) {
           "`adami` (pressure extrapolated from the fluid, no-slip velocity; Adami et al. 2012).")
             .one_of({"dynamic", "adami"})
             .defaults_to("\"dynamic\""));
+  t.add(P("solver.time_scheme", T::String, "",
+          "Time update: `symplectic` (design §5: u from the forces at t_n, density from the new "
+          "velocity, a second pass over the pairs) or `verlet` (Verlet 1967 as in DualSPHysics: "
+          "one pass per step, u and density from t_{n-1} over 2 dt, an Euler step every "
+          "solver.verlet_euler_every steps).")
+            .one_of({"symplectic", "verlet"})
+            .defaults_to("\"symplectic\""));
+  t.add(P("solver.verlet_euler_every", T::Int, "",
+          "Verlet: every N-th step is an Euler step, which couples the odd and even steps "
+          "(DualSPHysics's VerletSteps, 40).")
+            .at_least(1)
+            .defaults_to("40"));
   t.add(P("solver.dt", T::Real, "s", "Fixed time step; 0: variable, eq. 25 every step.")
             .at_least(0)
             .defaults_to("0"));
   t.add(P("solver.cfl", T::Real, "",
-          "Multiplier of the three limits of eq. 25 (0.4 h/U, 0.25 √(h/F), 0.125 h²/ν).")
+          "Multiplier of the three limits of eq. 25 (0.4 h/U, 0.25 √(h/F), 0.125 h²/ν); "
+          "the `dualsphysics` preset sets 0.5 (Verlet).")
             .above(0)
             .at_most(2)
             .defaults_to("1"));
@@ -304,6 +317,58 @@ void output_section(ParameterTable& t) {
             .defaults_to("10"));
 }
 
+void post_plot_section(ParameterTable& t) {
+  t.describe_section("post", "sph-post: what the post-processing commands read from the case.");
+  t.add(P("post.reference.file", T::Path, "",
+          "sph-post plot: measured data to compare the probes with (a table of numbers, columns "
+          "separated by spaces or commas, header lines skipped), relative to the case file."));
+  t.add(P("post.reference.columns", T::StringList, "",
+          "sph-post plot: which column of the reference file (counted from 1) holds which "
+          "signal, as \"NAME=COLUMN\" with NAME a probe (or force) column of the run; "
+          "\"time=N\" names the time column (default 1). Values in the run's units.")
+            .defaults_to("[]"));
+  t.add(P("post.reference.label", T::String, "",
+          "sph-post plot: legend of the reference curves, e.g. \"MARIN experiment\".")
+            .defaults_to("\"reference\""));
+  t.add(P("post.plot.moving_average", T::Real, "s",
+          "sph-post plot: width of the centred moving average applied to every plotted signal "
+          "(simulation and reference alike); 0: raw signals. sph-post plot --filter-ms "
+          "overrides it.")
+            .at_least(0)
+            .defaults_to("0"));
+}
+
+// [post] keys of sph-post discharge and jet (the section is described by post_plot_section).
+// Coordinates are absolute, like lattice.origin.
+void post_maps_section(ParameterTable& t) {
+  t.add(P("post.section.*.polygon", T::String, "m",
+          "sph-post discharge: the section, a plane polygon \"x,y,z; x,y,z; ...\" in absolute "
+          "coordinates (at least 3 vertices, in order around it); its winding gives the normal "
+          "by the right-hand rule, Q > 0 along it.")
+            .require());
+  t.add(P("post.jet.*.lip", T::String, "m",
+          "sph-post jet: the lip, a point \"x,y,z\" or a polyline \"x,y,z; x,y,z; ...\" "
+          "along the lip edge (absolute coordinates; its mid-length point is the launch point).")
+            .require());
+  t.add(P("post.jet.*.direction", T::Vec3, "",
+          "sph-post jet: launch direction, downstream; its part normal to gravity is the jet's "
+          "axis.")
+            .require());
+  t.add(P("post.jet.*.terrain", T::String, "",
+          "sph-post jet: body of surfaces.h5 the jet lands on; empty: the one body whose fluid "
+          "side is `up`.")
+            .defaults_to("\"\""));
+  t.add(P("post.jet.*.bin", T::Real, "dr",
+          "sph-post jet: length of the centreline bins along the jet's axis.")
+            .above(0)
+            .defaults_to("2"));
+  t.add(P("post.jet.*.band", T::Real, "dr",
+          "sph-post jet: the landing zone is the fluid within this height above the terrain "
+          "that moves into it.")
+            .above(0)
+            .defaults_to("3"));
+}
+
 ParameterTable build() {
   ParameterTable t;
   case_section(t);
@@ -314,6 +379,8 @@ ParameterTable build() {
   solver_section(t);
   probes_section(t);
   output_section(t);
+  post_plot_section(t);
+  post_maps_section(t);
   return t;
 }
 

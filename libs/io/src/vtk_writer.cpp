@@ -94,7 +94,7 @@ void on_vtk_error(vtkObject*, unsigned long, void* client, void* call) {
 /// Runs an XML writer into the atomic temporary file, turning VTK's error event into an
 /// Error (instead of VTK printing it and returning 0).
 template <class Writer>
-void write_atomic(const std::filesystem::path& path, vtkDataObject* data) {
+void write_atomic(const std::filesystem::path& path, vtkDataObject* data, bool compress = false) {
   AtomicFile out(path);
   auto w = Ptr<Writer>::New();
   std::string vtk_error;
@@ -109,7 +109,10 @@ void write_atomic(const std::filesystem::path& path, vtkDataObject* data) {
   w->SetDataModeToAppended();
   w->EncodeAppendedDataOff();
   w->SetHeaderTypeToUInt64();
-  w->SetCompressorTypeToNone();
+  if (compress)
+    w->SetCompressorTypeToZLib();
+  else
+    w->SetCompressorTypeToNone();
   if (w->Write() != 1 || !vtk_error.empty())
     throw Error(path.string() + ": cannot write the VTK file" +
                 (vtk_error.empty() ? std::string() : ": " + vtk_error));
@@ -214,6 +217,10 @@ void write_surfaces_vtp(const std::filesystem::path& path, const SurfaceSet& s) 
   fd->AddArray(make_strings("crs", {s.crs}));
 
   write_atomic<vtkXMLPolyDataWriter>(path, poly);
+}
+
+void write_polydata_vtp(const std::filesystem::path& path, vtkPolyData* poly, bool compress) {
+  write_atomic<vtkXMLPolyDataWriter>(path, poly, compress);
 }
 
 }  // namespace sphworks::io

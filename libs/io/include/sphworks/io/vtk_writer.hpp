@@ -12,6 +12,8 @@
 
 #include <filesystem>
 
+class vtkPolyData;
+
 namespace sphworks::io {
 
 /// Writes the owned particles of `p` as a .vtu: one VTK_VERTEX cell per particle, every
@@ -24,5 +26,11 @@ void write_particles_vtu(const std::filesystem::path& path, const ParticleSet& p
 /// and "normal" (unit, right-hand rule, into the fluid); field data "body_names",
 /// "fluid_side", local_origin, dr, case_name, crs.
 void write_surfaces_vtp(const std::filesystem::path& path, const SurfaceSet& s);
+
+/// Writes any PolyData as a .vtp, atomically, the way every sphworks VTK file is written: raw
+/// binary appended data, 64-bit headers, zlib when `compress` (worth it for long, smooth
+/// series such as pressure maps). An error VTK reports becomes an Error naming the file.
+void write_polydata_vtp(const std::filesystem::path& path, vtkPolyData* poly,
+                        bool compress = false);
 
 }  // namespace sphworks::io
