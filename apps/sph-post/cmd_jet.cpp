@@ -71,9 +71,7 @@ Command add_jet(CLI::App& app) {
   c->add_option("--band", a->band, "landing band above the terrain, in dr (default 3)");
   c->add_option("--out", a->out, "output folder (default RUN_DIR/post)");
   add_selection_options(c, a->selection);
-  c->add_option("--case", a->case_options.case_file, "case file: its lips and gravity");
-  c->add_option("--variant", a->case_options.variant, "variant of the case");
-  c->add_option("--set", a->case_options.sets, "override a case key (KEY=VALUE)")->take_all();
+  add_case_options(c, a->case_options, "case file: its lips and gravity");
   return {c, [a](Log& log) { return jet(*a, log); }};
 }
 

@@ -38,12 +38,9 @@ Command add_pressure_map(CLI::App& app) {
       ->required();
   c->add_option("--out", a->out, "output folder (default RUN_DIR/post)");
   add_selection_options(c, a->selection);
-  c->add_option("--case", a->case_options.case_file,
-                "case file: the solver's kernel and h (default: the recommended preset's)");
-  c->add_option("--variant", a->case_options.variant, "variant of the case");
-  c->add_option("--set", a->case_options.sets, "override a case key (KEY=VALUE)")->take_all();
-  c->add_option("--kernel", a->case_options.kernel, "interpolation kernel: quartic, cubic, wendland");
-  c->add_option("--alpha", a->case_options.alpha, "interpolation h = ALPHA dr");
+  add_case_options(c, a->case_options,
+                   "case file: the solver's kernel and h (default: the recommended preset's)",
+                   "interpolation kernel");
   return {c, [a](Log& log) { return pressure_map(*a, log); }};
 }
 

@@ -48,12 +48,9 @@ Command add_surface(CLI::App& app) {
   add_selection_options(c, a->selection);
   c->add_option("--spacing", a->spacing, "grid spacing, m (default dr/2; dr/16 to the support)");
   c->add_option("--level", a->level, "iso-value of the fluid fraction (default 0.5)");
-  c->add_option("--case", a->case_options.case_file,
-                "case file: the solver's kernel and h (default: the recommended preset's)");
-  c->add_option("--variant", a->case_options.variant, "variant of the case");
-  c->add_option("--set", a->case_options.sets, "override a case key (KEY=VALUE)")->take_all();
-  c->add_option("--kernel", a->case_options.kernel, "kernel: quartic, cubic, wendland");
-  c->add_option("--alpha", a->case_options.alpha, "kernel h = ALPHA dr");
+  add_case_options(c, a->case_options,
+                   "case file: the solver's kernel and h (default: the recommended preset's)",
+                   "kernel");
   return {c, [a](Log& log) { return surface(*a, log); }};
 }
 

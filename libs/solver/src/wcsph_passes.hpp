@@ -72,7 +72,7 @@ struct MomentumFunctor {
     walls(a, b, r2);
     if (!(r2 > 0)) return;
     const double r = std::sqrt(r2);
-    pair(a, b, r_ab, r2, (kernel.dW(r) / r) * r_ab, 1.0 / (r2 + mp.eta2()));
+    pair(a, b, r_ab, (kernel.dW(r) / r) * r_ab, 1.0 / (r2 + mp.eta2()));
   }
 
   /// The wall slots of a fluid-wall pair (any pair with a fluid particle may be passed).
@@ -86,7 +86,7 @@ struct MomentumFunctor {
   /// The forces of a pair with at least one fluid particle, r2 > 0, gw = grad_a W_ab,
   /// inv = 1/(r2 + eta2). The terms of sph/wcsph_terms.hpp with the divisions shared (one
   /// 1/(r2 + eta2), one 1/(rho_a + rho_b) per pair; p/rho^2 per particle).
-  [[gnu::always_inline]] void pair(std::size_t a, std::size_t b, const Vec3& r_ab, double r2,
+  [[gnu::always_inline]] void pair(std::size_t a, std::size_t b, const Vec3& r_ab,
                                    const Vec3& gw, double inv) const {
     const Vec3 u_ab = u[a] - u[b];
     const double ur = u_ab.dot(r_ab);
@@ -102,7 +102,6 @@ struct MomentumFunctor {
       if (mp.nu != 0) visc_term -= (mp.visc_factor * mp.nu) * urx;
       if (mp.alpha_av != 0 && ur < 0) visc_term -= (2 * mp.alpha_av * mp.c0 * mp.h) * urx;
     }
-    (void)r2;
     const double mm = m[a] * m[b];
     Vec3 F;
     if (L) {
@@ -119,7 +118,7 @@ struct MomentumFunctor {
   }
 };
 
-/// Continuity with the new velocities, plus delta-SPH on fluid-fluid pairs (rho_h null:
+/// Continuity with the velocities `u` (symplectic: u_{n+1}; Verlet: u_n), plus delta-SPH on fluid-fluid pairs (rho_h null:
 /// Molteni-Colagrossi; otherwise Fourtakas with the hydrostatic densities).
 template <class Kernel>
 struct ContinuityFunctor {
@@ -140,14 +139,13 @@ struct ContinuityFunctor {
     if (kind[a] != Kind::Fluid && kind[b] != Kind::Fluid) return;
     if (!(r2 > 0)) return;
     const double r = std::sqrt(r2);
-    pair(a, b, r_ab, r2, (kernel.dW(r) / r) * r_ab, 1.0 / (r2 + eta2));
+    pair(a, b, r_ab, (kernel.dW(r) / r) * r_ab, 1.0 / (r2 + eta2));
   }
 
   /// The density rates of a pair with at least one fluid particle, r2 > 0, gw = grad_a W_ab,
   /// inv = 1/(r2 + eta2).
-  [[gnu::always_inline]] void pair(std::size_t a, std::size_t b, const Vec3& r_ab, double r2,
+  [[gnu::always_inline]] void pair(std::size_t a, std::size_t b, const Vec3& r_ab,
                                    const Vec3& gw, double inv) const {
-    (void)r2;
     const bool fa = kind[a] == Kind::Fluid, fb = kind[b] == Kind::Fluid;
     const double s = (u[a] - u[b]).dot(gw);
     double da = m[b] * s, db = m[a] * s;
@@ -180,8 +178,8 @@ struct MomentumContinuityFunctor {
     const double r = std::sqrt(r2);
     const Vec3 gw = (mom.kernel.dW(r) / r) * r_ab;
     const double inv = 1.0 / (r2 + con.eta2);
-    mom.pair(a, b, r_ab, r2, gw, inv);
-    con.pair(a, b, r_ab, r2, gw, inv);
+    mom.pair(a, b, r_ab, gw, inv);
+    con.pair(a, b, r_ab, gw, inv);
   }
 };
 
