@@ -28,6 +28,14 @@ add_library(sphworks_gmsh INTERFACE)
 target_include_directories(sphworks_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
 target_link_libraries(sphworks_gmsh INTERFACE ${GMSH_LIBRARY})
 
+# hypre: Debian's libhypre-dev (openmpi, 32-bit global row numbers, no OpenMP) ships no CMake
+# package: library and header by hand. The ISPH pressure Poisson solve (solver/ppe_solver).
+find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre REQUIRED)
+find_library(HYPRE_LIBRARY HYPRE REQUIRED)
+add_library(sphworks_hypre INTERFACE)
+target_include_directories(sphworks_hypre SYSTEM INTERFACE ${HYPRE_INCLUDE_DIR})
+target_link_libraries(sphworks_hypre INTERFACE ${HYPRE_LIBRARY} MPI::MPI_C)
+
 # VTK: only the modules that sphworks uses (writers and readers of the XML formats).
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage FiltersCore)
 

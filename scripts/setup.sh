@@ -35,7 +35,7 @@ packages=(
   libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
   libeigen3-dev libtomlplusplus-dev libcli11-dev libgtest-dev
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
-  libassimp-dev libgmsh-dev libgdal-dev libvtk9-dev
+  libassimp-dev libgmsh-dev libgdal-dev libvtk9-dev libhypre-dev
   gnuplot-nox
 )
 

@@ -6,6 +6,7 @@
 #include "sphworks/core/version.hpp"
 #include "sphworks/io/case_file.hpp"
 #include "sphworks/io/parameters.hpp"
+#include "sphworks/solver/mpi_session.hpp"
 #include "sphworks/solver/run.hpp"
 
 #include "command_line.hpp"
@@ -14,6 +15,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 using namespace sphworks;
 namespace fs = std::filesystem;
@@ -22,7 +24,7 @@ namespace {
 
 int run(int argc, char** argv) {
   CLI::App app{
-      "sph-solve: WCSPH time integration of the particles of a run folder.\n\n"
+      "sph-solve: WCSPH or ISPH time integration of the particles of a run folder.\n\n"
       "  sph-solve CASE.toml [--variant NAME] [--set KEY=VALUE ...] [--run-dir DIR]\n"
       "            [--restart | --overwrite] [--until-step N]\n\n"
       "Reads DIR/fluid.h5 and DIR/walls.h5 (sph-mesh2particles, sph-wall; DIR defaults to\n"
@@ -59,6 +61,9 @@ int run(int argc, char** argv) {
     throw InputError("sph-solve: --restart continues a run and --overwrite replaces it: give one");
   Log log(std::cerr, common.quiet ? LogLevel::Warn : LogLevel::Info);
   const auto config = io::CaseConfig::load(case_file, variant, sets);
+  // ISPH's pressure solve (hypre) runs on an MPI communicator: one rank without mpiexec.
+  std::optional<solver::MpiSession> mpi;
+  if (config.string("solver.scheme") == "isph") mpi.emplace(&argc, &argv);
   const fs::path dir = apps::run_dir_of(config, variant, run_dir);
   log.info("sph-solve ", version(), ": ", config.file().string(),
            variant.empty() ? "" : " variant ", variant, " in ", dir.string());

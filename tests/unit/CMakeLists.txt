@@ -68,3 +68,10 @@ sphworks_test(test_sph_operators
   SOURCES sph/test_shepard.cpp sph/test_free_surface.cpp sph/test_shifting.cpp
           sph/test_kernel_correction.cpp sph/test_boundary_adami.cpp
   LIBS sphworks::sph sphworks::spatial)
+
+# --- solver: the ISPH pressure Poisson solve through hypre, the MPI session ---
+sphworks_test(test_solver_ppe SOURCES solver/test_ppe_solver.cpp
+  LIBS sphworks::solver sphworks_hypre MPI::MPI_CXX)
+# --- solver: ISPH's pressure equation and projection on lattices (assembly, hypre, corrector) ---
+sphworks_test(test_solver_isph SOURCES solver/test_isph_projection.cpp
+  LIBS sphworks::solver sphworks_hypre MPI::MPI_CXX)

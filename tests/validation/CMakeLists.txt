@@ -24,3 +24,18 @@ add_dependencies(test_validation_poiseuille sph-mesh2particles sph-wall sph-solv
 sphworks_test(test_validation_spheric SOURCES test_spheric_ci.cpp
   LIBS sphworks::io sphworks_hdf5 LABELS validation TIMEOUT 1200)
 add_dependencies(test_validation_spheric sph-mesh2particles sph-wall sph-solve sph-post)
+# The same with ISPH: label `open` (it does not meet the numbers yet, docs/isph.md "Measured").
+sphworks_test(test_validation_spheric_isph SOURCES test_spheric_ci.cpp
+  LIBS sphworks::io sphworks_hdf5 LABELS open TIMEOUT 1800)
+target_compile_definitions(test_validation_spheric_isph PRIVATE SPHWORKS_SPHERIC_ISPH)
+add_dependencies(test_validation_spheric_isph sph-mesh2particles sph-wall sph-solve sph-post)
+
+# --- ISPH on still water (cases/hydrostatic-tank with solver.scheme = isph) ---
+sphworks_test(test_validation_isph SOURCES test_isph.cpp LIBS sphworks::io
+              LABELS validation TIMEOUT 900)
+add_dependencies(test_validation_isph sph-mesh2particles sph-wall sph-solve)
+# The `seed` preset against twice the limits: label `open` (docs/isph.md "Measured").
+sphworks_test(test_validation_isph_seed SOURCES test_isph.cpp LIBS sphworks::io
+              LABELS open TIMEOUT 900)
+target_compile_definitions(test_validation_isph_seed PRIVATE SPHWORKS_ISPH_SEED)
+add_dependencies(test_validation_isph_seed sph-mesh2particles sph-wall sph-solve)

@@ -3,6 +3,8 @@
 // H4 as 50 ms window means at t = 0.5, 1.0, 1.5 s within max(3 cm, 0.75 dr) of the measured
 // ones; no fluid particle leaves the tank (the solver's guards, and sph-post check-walls on
 // every snapshot). The whole pipeline runs as a user runs it, with the recommended preset.
+// Built twice (tests/validation/CMakeLists.txt): WCSPH, and with SPHWORKS_SPHERIC_ISPH the
+// ISPH scheme (solver.scheme = isph, label `open` until it meets the same numbers).
 #include "sphworks/io/checkpoint_file.hpp"
 #include "test_support.hpp"
 
@@ -81,7 +83,15 @@ double first_above(const Series& s, int tcol, int col, double v) {
 
 }  // namespace
 
-TEST(SphericTest2, CiVariantAgainstMarin) {
+#ifdef SPHWORKS_SPHERIC_ISPH
+#define SPHERIC_TEST_NAME IsphCiVariantAgainstMarin
+#define SPHERIC_SOLVE_ARGS " --set solver.scheme=isph"
+#else
+#define SPHERIC_TEST_NAME CiVariantAgainstMarin
+#define SPHERIC_SOLVE_ARGS ""
+#endif
+
+TEST(SphericTest2, SPHERIC_TEST_NAME) {
   const auto dir = sphworks::test::scratch_dir();
   const fs::path src = sphworks::test::source_dir();
   const fs::path c = src / "cases/spheric-test2/case.toml";
@@ -92,7 +102,7 @@ TEST(SphericTest2, CiVariantAgainstMarin) {
   ASSERT_EQ(run(quote(sphworks::test::app("sph-wall")) + args + "--run-dir " + quote(dir)).exit_code,
             0);
   const auto solve = run(quote(sphworks::test::app("sph-solve")) + " " + quote(c) +
-                         " --variant ci --run-dir " + quote(dir));
+                         " --variant ci --run-dir " + quote(dir) + SPHERIC_SOLVE_ARGS);
   std::cout << solve.output;
   ASSERT_EQ(solve.exit_code, 0) << solve.output;
   EXPECT_NE(solve.output.find(" 0 fluid particles left through open faces"), std::string::npos);

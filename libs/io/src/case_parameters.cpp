@@ -159,14 +159,18 @@ void solver_section(ParameterTable& t) {
   t.describe_section("solver",
                      "sph-solve: the scheme and its options. A preset fills every key of this "
                      "section that the case does not set (docs/wcsph.md, \"Presets\").");
-  t.add(P("solver.scheme", T::String, "", "`wcsph`: weakly compressible SPH.")
-            .one_of({"wcsph"})
+  t.add(P("solver.scheme", T::String, "",
+          "`wcsph`: weakly compressible SPH; `isph`: truly incompressible SPH, a projection with "
+          "a pressure Poisson equation solved by hypre (docs/isph.md).")
+            .one_of({"wcsph", "isph"})
             .defaults_to("\"wcsph\""));
   t.add(P("solver.preset", T::String, "",
           "`seed`: the paper's WCSPH (quartic, α 1.5, c0 60, factor 16, no diffusion); "
           "`recommended`: the best flow and pressure measured (Wendland, Fourtakas δ-SPH, shifting, Adami walls); `dualsphysics`: the "
           "physics of DualSPHysics's dam break (cubic, h = √3 dr, artificial viscosity 0.1, "
-          "Fourtakas δ 0.1); `none`: the table defaults.")
+          "Fourtakas δ 0.1); `none`: the table defaults. With scheme `isph`: `seed` is the paper's "
+          "ISPH (cubic, α 1.0, dt 1e-3 s, factor 16, the symmetric corrector of eq. 24) and "
+          "`recommended` Wendland α 2, factor 20, the corrected gradient and shifting.")
             .one_of({"seed", "recommended", "dualsphysics", "none"})
             .defaults_to("\"recommended\""));
   t.add(P("solver.kernel", T::String, "", "Smoothing kernel.")
@@ -248,6 +252,64 @@ void solver_section(ParameterTable& t) {
             .above(0)
             .at_most(2)
             .defaults_to("1"));
+  t.add(P("solver.ppe_tolerance", T::Real, "",
+          "ISPH: relative residual ||b - A p||/||b|| at which BiCGSTAB stops; a step whose solve "
+          "does not reach it within solver.ppe_max_iterations stops the run.")
+            .above(0)
+            .below(1)
+            .defaults_to("1e-8"));
+  t.add(P("solver.ppe_max_iterations", T::Int, "", "ISPH: BiCGSTAB iteration limit per step.")
+            .at_least(1)
+            .defaults_to("500"));
+  t.add(P("solver.ppe_preconditioner", T::String, "",
+          "ISPH: preconditioner of BiCGSTAB, `boomeramg` (algebraic multigrid: iterations "
+          "nearly independent of the particle count) or `jacobi` (diagonal scaling).")
+            .one_of({"boomeramg", "jacobi"})
+            .defaults_to("\"boomeramg\""));
+  t.add(P("solver.pressure_gradient", T::String, "",
+          "ISPH corrector: `symmetric` (eq. 24, (p_a + p_b) grad W: the paper's), `difference` "
+          "((p_b - p_a) grad W) or `corrected` (the difference with the kernel-gradient "
+          "correction of Bonet & Lok 1999: exact for a linear pressure, also at the surface).")
+            .one_of({"symmetric", "difference", "corrected"})
+            .defaults_to("\"corrected\""));
+  t.add(P("solver.ppe_consistency", T::String, "",
+          "ISPH: `hydrostatic` makes the pressure equation exact for still water (the first "
+          "moment of the stencil next to walls and under the surface against rho0 g; p = 0 half "
+          "a spacing beyond the surface particles, docs/isph.md); `none`: eq. 23 as printed, "
+          "p = 0 on the surface particles.")
+            .one_of({"none", "hydrostatic"})
+            .defaults_to("\"hydrostatic\""));
+  t.add(P("solver.ppe_walls", T::String, "",
+          "ISPH: the wall particles' rows, `poisson` (eq. 23 with the walls' u* = u_wall + dt g, "
+          "Lee et al.) or `extrapolated` (the fluid's pressure plus rho0 g.(r_w - r_f), Adami "
+          "et al. 2012: exact for still water up to the contact line, docs/isph.md).")
+            .one_of({"poisson", "extrapolated"})
+            .defaults_to("\"extrapolated\""));
+  t.add(P("solver.ppe_negative_pressure", T::String, "",
+          "ISPH: `clamp` sets the solve's negative pressures to 0 before the corrector (water "
+          "next to air does not hold tension; without it the SPHERIC dam break blew up where the "
+          "back-wall jet plunges, docs/isph.md) or `keep` them.")
+            .one_of({"keep", "clamp"})
+            .defaults_to("\"clamp\""));
+  t.add(P("solver.u_ref", T::Real, "m/s",
+          "ISPH: U of eq. 25 is max(u_ref, max |u|); 0: sqrt(2 |g| H), the front speed of a "
+          "dam break of the initial depth H.")
+            .at_least(0)
+            .defaults_to("0"));
+  t.add(P("solver.free_surface", T::String, "",
+          "ISPH: free-surface detection (p = 0 there), `divergence` (eq. 27, div r below "
+          "solver.free_surface_fraction of the lattice value) or `marrone` (Marrone et al. 2010: "
+          "the renormalisation eigenvalue and a scan of the region along the normal; finds the "
+          "contact line at walls, docs/isph.md).")
+            .one_of({"divergence", "marrone"})
+            .defaults_to("\"marrone\""));
+  t.add(P("solver.free_surface_fraction", T::Real, "",
+          "ISPH: a fluid particle is on the free surface (p = 0) when div r is below this "
+          "fraction of the kernel's interior lattice value (the paper's 2.4 of 3 is 0.8); 0: "
+          "the kernel's own value that flags exactly one layer of a still lattice.")
+            .at_least(0)
+            .below(1)
+            .defaults_to("0"));
   t.add(P("solver.dt_min", T::Real, "s",
           "Guard: the run stops when the variable time step falls below this; 0: 1e-3 of the "
           "first step.")

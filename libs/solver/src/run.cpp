@@ -12,7 +12,7 @@
 #include "sphworks/io/xdmf.hpp"
 #include "sphworks/solver/body_forces.hpp"
 #include "sphworks/solver/probes.hpp"
-#include "sphworks/solver/wcsph.hpp"
+#include "sphworks/solver/scheme.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -61,6 +61,7 @@ io::CheckpointState to_checkpoint(const SimState& st, const LoopState& ls, const
   c.reals["dt_first"] = st.dt_first;
   c.reals["c0"] = st.c0;
   c.reals["hydrostatic_level"] = st.hydrostatic_level;
+  c.reals["accel_prev"] = st.accel_prev;
   c.reals["next_probe_time"] = ls.next_probe_time;
   c.reals["h"] = s.h();
   c.integers["step"] = st.step;
@@ -114,7 +115,7 @@ void prepare_output_dir(const fs::path& out) {
       const std::string n = e.path().filename().string();
       const bool ours = (n.rfind("snap_", 0) == 0 && e.path().extension() == ".h5") ||
                         n == "particles.xmf" || n == "probes.csv" || n == "forces.csv" ||
-                        n == "checkpoint.h5";
+                        n == "ppe.csv" || n == "checkpoint.h5";
       if (ours) fs::remove(e.path());
     }
   }
@@ -189,7 +190,8 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
                                        fluid_path.string() + " was made with " +
                                        std::to_string(st.meta.dr) + " m",
                                    "re-run sph-mesh2particles and sph-wall with this case"));
-  Wcsph scheme(s, st);
+  const std::unique_ptr<Scheme> scheme_ptr = make_scheme(s, st);
+  Scheme& scheme = *scheme_ptr;
   const int num_bodies = scheme.num_bodies();
   for (int b = static_cast<int>(body_names.size()); b < num_bodies; ++b)
     body_names.push_back("body" + std::to_string(b));
@@ -201,6 +203,7 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
     st.dt_first = need(c.reals, "dt_first", ckpt_path);
     st.c0 = need(c.reals, "c0", ckpt_path);
     st.hydrostatic_level = need(c.reals, "hydrostatic_level", ckpt_path);
+    if (const auto it = c.reals.find("accel_prev"); it != c.reals.end()) st.accel_prev = it->second;
     st.step = need(c.integers, "step", ckpt_path);
     st.counters.deleted_open = need(c.integers, "deleted_open", ckpt_path);
     st.counters.shepard = need(c.integers, "shepard", ckpt_path);
@@ -251,6 +254,13 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
   // rewrites from row n on.
   io::CsvSeries probes_csv(out / "probes.csv", sampler.columns(), resume);
   io::CsvSeries forces_csv(out / "forces.csv", body_force_columns(body_names), resume);
+  // ISPH: the pressure Poisson solve of every step (docs/isph.md "ppe.csv").
+  std::optional<io::CsvSeries> ppe_csv;
+  if (s.scheme == SchemeName::Isph)
+    ppe_csv.emplace(out / "ppe.csv",
+                    std::vector<std::string>{"dt [s]", "iterations", "relative_residual",
+                                             "setup [s]", "solve [s]", "rows", "dirichlet_rows"},
+                    resume);
 
   RunSummary sum;
   const auto t0 = std::chrono::steady_clock::now();
@@ -276,6 +286,7 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
   auto flush_all = [&] {
     probes_csv.flush();
     forces_csv.flush();
+    if (ppe_csv) ppe_csv->flush();
   };
 
   for (;;) {
@@ -308,6 +319,12 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
       for (const Vec3& v : scheme.body_forces()) row.insert(row.end(), {v.x(), v.y(), v.z()});
       forces_csv.add_row(step_n, time_n, row);
     }
+    if (ppe_csv) {
+      const std::vector<double> row{info.dt, double(info.ppe_iterations), info.ppe_residual,
+                                    info.ppe_setup_seconds, info.ppe_solve_seconds,
+                                    double(info.ppe_rows), double(info.ppe_surface)};
+      ppe_csv->add_row(step_n, time_n, row);
+    }
     if (info.deleted > 0) log.info("step ", step_n, ": ", info.deleted, " fluid particles left through open faces");
     particle_steps += st.particles.size();
     ++sum.steps;
@@ -328,7 +345,11 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
       o.precision(4);
       o << "step " << st.step << ", t = " << st.time << " s of " << t_end << " s ("
         << 100 * done_frac << "%), dt = " << info.dt << " s (" << info.dt_limit << "), "
-        << rate << " particle-steps/s, max |u| " << info.max_speed << " m/s, ETA "
+        << rate << " particle-steps/s, max |u| " << info.max_speed << " m/s, ";
+      if (info.ppe_iterations >= 0)
+        o << "PPE " << info.ppe_iterations << " iterations (residual " << info.ppe_residual
+          << "), ";
+      o << "ETA "
         << format_duration(eta);
       log.info(o.str());
       flush_all();

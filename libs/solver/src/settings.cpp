@@ -14,6 +14,32 @@ namespace {
 
 using PresetTable = std::map<std::string, std::string>;
 
+// The ISPH presets (docs/isph.md "Presets").
+const std::map<std::string, PresetTable>& isph_presets() {
+  static const std::map<std::string, PresetTable> p = {
+      // Lee et al. 2010, Tables 1-2, ISPH column: cubic spline, alpha 1.0, dt = 1e-3 s fixed,
+      // the 2-D viscous factor 16 (eq. 22's 8 nu/rho), the symmetric corrector of eq. 24, no
+      // shifting.
+      {"seed",
+       {{"solver.kernel", "\"cubic\""}, {"solver.alpha", "1.0"}, {"solver.dt", "0.001"},
+        {"solver.laminar_factor", "16"}, {"solver.laminar_calibration", "false"},
+        {"solver.pressure_gradient", "\"symmetric\""}, {"solver.shifting", "false"},
+        {"solver.ppe_consistency", "\"none\""}, {"solver.ppe_walls", "\"poisson\""},
+        {"solver.free_surface", "\"divergence\""}, {"solver.ppe_negative_pressure", "\"keep\""}}},
+      // The paper's own conclusion (a larger kernel support) and the remedies of design §5:
+      // Wendland alpha 2, the consistent factor 20, the corrected (p_b - p_a) gradient and
+      // shifting; dt from eq. 25.
+      {"recommended",
+       {{"solver.kernel", "\"wendland\""}, {"solver.alpha", "2.0"}, {"solver.dt", "0"},
+        {"solver.laminar_factor", "20"}, {"solver.laminar_calibration", "false"},
+        {"solver.pressure_gradient", "\"corrected\""}, {"solver.shifting", "true"},
+        {"solver.ppe_consistency", "\"hydrostatic\""}, {"solver.ppe_walls", "\"extrapolated\""},
+        {"solver.free_surface", "\"marrone\""}, {"solver.ppe_negative_pressure", "\"clamp\""}}},
+      {"none", {}},
+  };
+  return p;
+}
+
 // The presets, as TOML literals of solver.* keys (docs/wcsph.md "Presets" explains each).
 const std::map<std::string, PresetTable>& presets() {
   static const std::map<std::string, PresetTable> p = {
@@ -59,29 +85,31 @@ const std::map<std::string, PresetTable>& presets() {
 // A key's value: the case's when it set it, else the preset's, else the table default.
 class Resolver {
  public:
-  Resolver(const io::CaseConfig& cfg, std::string preset) : cfg_(cfg), preset_(std::move(preset)) {}
+  Resolver(const io::CaseConfig& cfg, std::string scheme, std::string preset)
+      : cfg_(cfg), scheme_(std::move(scheme)), preset_(std::move(preset)) {}
 
   bool from_preset(const std::string& key) const {
-    return cfg_.where(key) == "default" && !preset_value(preset_, key).empty();
+    return cfg_.where(key) == "default" && !value(key).empty();
   }
   double real(const std::string& key) const {
-    return from_preset(key) ? std::stod(preset_value(preset_, key)) : cfg_.real(key);
+    return from_preset(key) ? std::stod(value(key)) : cfg_.real(key);
   }
   long integer(const std::string& key) const {
-    return from_preset(key) ? std::stol(preset_value(preset_, key)) : cfg_.integer(key);
+    return from_preset(key) ? std::stol(value(key)) : cfg_.integer(key);
   }
   bool boolean(const std::string& key) const {
-    return from_preset(key) ? preset_value(preset_, key) == "true" : cfg_.boolean(key);
+    return from_preset(key) ? value(key) == "true" : cfg_.boolean(key);
   }
   std::string string(const std::string& key) const {
     if (!from_preset(key)) return cfg_.string(key);
-    const std::string v = preset_value(preset_, key);
+    const std::string v = value(key);
     return v.substr(1, v.size() - 2);  // unquote
   }
 
  private:
+  std::string value(const std::string& key) const { return preset_value(scheme_, preset_, key); }
   const io::CaseConfig& cfg_;
-  std::string preset_;
+  std::string scheme_, preset_;
 };
 
 int face_index(const std::string& name) {
@@ -96,8 +124,9 @@ const char* face_name(int face) {
   return names[face];
 }
 
-std::string preset_value(const std::string& preset, const std::string& key) {
-  const auto& all = presets();
+std::string preset_value(const std::string& scheme, const std::string& preset,
+                         const std::string& key) {
+  const auto& all = scheme == "isph" ? isph_presets() : presets();
   const auto it = all.find(preset);
   if (it == all.end()) return "";
   const auto kv = it->second.find(key);
@@ -114,7 +143,13 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
 
   PhysicsSettings& ph = s.physics;
   ph.preset = cfg.string("solver.preset");
-  const Resolver r(cfg, ph.preset);
+  const std::string scheme = cfg.string("solver.scheme");
+  s.scheme = scheme == "isph" ? SchemeName::Isph : SchemeName::Wcsph;
+  if (s.scheme == SchemeName::Isph && ph.preset == "dualsphysics")
+    throw InputError(input_message(file, "solver.preset",
+                                   "`dualsphysics` is a WCSPH preset; solver.scheme is isph",
+                                   "use preset seed, recommended or none with isph"));
+  const Resolver r(cfg, scheme, ph.preset);
   ph.kernel = *sph::parse_kernel_name(r.string("solver.kernel"));
   ph.alpha = r.real("solver.alpha");
   ph.c0 = r.real("solver.c0");
@@ -144,7 +179,23 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
   s.time.scheme =
       r.string("solver.time_scheme") == "verlet" ? TimeScheme::Verlet : TimeScheme::Symplectic;
   s.time.verlet_euler_every = static_cast<int>(cfg.integer("solver.verlet_euler_every"));
-  s.time.dt_fixed = cfg.real("solver.dt");
+  s.time.dt_fixed = r.real("solver.dt");
+
+  IsphSettings& is = s.isph;
+  is.tolerance = cfg.real("solver.ppe_tolerance");
+  is.max_iterations = static_cast<int>(cfg.integer("solver.ppe_max_iterations"));
+  is.preconditioner =
+      cfg.string("solver.ppe_preconditioner") == "jacobi" ? PpeMethod::Jacobi : PpeMethod::BoomerAmg;
+  const std::string grad = r.string("solver.pressure_gradient");
+  is.gradient = grad == "symmetric"    ? PressureGradient::Symmetric
+                : grad == "difference" ? PressureGradient::Difference
+                                       : PressureGradient::Corrected;
+  is.hydrostatic_consistency = r.string("solver.ppe_consistency") == "hydrostatic";
+  is.extrapolated_walls = r.string("solver.ppe_walls") == "extrapolated";
+  is.u_ref = cfg.real("solver.u_ref");
+  is.surface_fraction = cfg.real("solver.free_surface_fraction");
+  is.marrone = r.string("solver.free_surface") == "marrone";
+  is.clamp_negative = r.string("solver.ppe_negative_pressure") == "clamp";
   s.time.cfl = r.real("solver.cfl");
   s.time.dt_min = cfg.real("solver.dt_min");
   s.time.t_end = cfg.real("solver.t_end");
@@ -229,7 +280,34 @@ double laminar_lattice_ratio(sph::KernelName kernel, double alpha, double K) {
   });
 }
 
+namespace {
+
+std::string describe_isph(const Settings& s) {
+  const PhysicsSettings& p = s.physics;
+  const IsphSettings& is = s.isph;
+  std::ostringstream o;
+  o << "ISPH, preset " << p.preset << ": " << sph::kernel_name(p.kernel) << " kernel, h = "
+    << p.alpha << " dr = " << s.h() << " m, nu " << p.nu << " m^2/s (factor "
+    << p.laminar_factor << "), corrector "
+    << (is.gradient == PressureGradient::Symmetric    ? "symmetric (eq. 24)"
+        : is.gradient == PressureGradient::Difference ? "difference"
+                                                      : "corrected difference")
+    << ", free surface " << (is.marrone ? "Marrone" : "div r") << ", wall rows "
+    << (is.extrapolated_walls ? "extrapolated" : "eq. 23") << ", consistency "
+    << (is.hydrostatic_consistency ? "hydrostatic" : "none") << ", negative pressure "
+    << (is.clamp_negative ? "clamped" : "kept") << ", shifting "
+    << (p.shifting ? "on" : "off") << "; BiCGSTAB with "
+    << (is.preconditioner == PpeMethod::Jacobi ? "Jacobi" : "BoomerAMG") << " to "
+    << is.tolerance << " (at most " << is.max_iterations << " iterations), dt "
+    << (s.time.dt_fixed > 0 ? std::to_string(s.time.dt_fixed) + " s fixed" : "eq. 25 every step")
+    << ", to t = " << s.time.t_end << " s";
+  return o.str();
+}
+
+}  // namespace
+
 std::string describe(const Settings& s) {
+  if (s.scheme == SchemeName::Isph) return describe_isph(s);
   const PhysicsSettings& p = s.physics;
   std::ostringstream o;
   o << "preset " << p.preset << ": " << sph::kernel_name(p.kernel) << " kernel, h = " << p.alpha

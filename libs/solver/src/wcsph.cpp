@@ -13,6 +13,7 @@
 
 #include "sphworks/solver/body_forces.hpp"
 
+#include "scheme_common.hpp"
 #include "wcsph_passes.hpp"
 
 #include <algorithm>
@@ -22,66 +23,11 @@
 
 namespace sphworks::solver {
 
-namespace {
-
-// v[i] = v[order[i]] for every i of order (the particles' permute, for a side array); tmp is
-// reused storage.
-template <class T>
-void gather(std::vector<T>& v, std::span<const std::size_t> order, std::vector<T>& tmp) {
-  tmp.resize(order.size());
-  for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = v[order[i]];
-  v.swap(tmp);
-}
-
-double support_of(const Settings& s) {
-  return sph::with_kernel(s.physics.kernel, s.h(), [](const auto& k) { return k.support(); });
-}
-
-// The domain, grown on non-periodic axes to hold the boundary particles (which never move)
-// plus one kernel support. It depends on the domain and the walls only, not on where the fluid
-// is: a run resumed from a checkpoint gets the same grid, hence the same pair order, bit for bit.
-spatial::Box grid_box(const Settings& s, const SimState& st) {
-  spatial::Box box;
-  box.lo = s.domain.min;
-  box.hi = s.domain.max;
-  const double margin = support_of(s);
-  for (int k = 0; k < 3; ++k) {
-    box.periodic[k] = s.domain.periodic(k);
-    if (box.periodic[k]) continue;
-    for (std::size_t i = 0; i < st.particles.size(); ++i) {
-      if (st.particles.kind[i] == Kind::Fluid) continue;
-      box.lo[k] = std::min(box.lo[k], st.particles.position[i][k]);
-      box.hi[k] = std::max(box.hi[k], st.particles.position[i][k]);
-    }
-    box.lo[k] -= margin;
-    box.hi[k] += margin;
-  }
-  return box;
-}
-
-// The part of gravity that a still state balances: components along periodic axes drive a
-// flow (a Poiseuille channel) and have no hydrostatic pressure.
-Vec3 hydrostatic_gravity(const Settings& s) {
-  Vec3 g = s.physics.gravity;
-  for (int k = 0; k < 3; ++k)
-    if (s.domain.periodic(k)) g[k] = 0;
-  return g;
-}
-
-// Elevation along -g (z for the usual gravity); z when there is no gravity.
-Vec3 up_direction(const Vec3& g) {
-  const double n = g.norm();
-  return n > 0 ? Vec3(-g / n) : Vec3(0, 0, 1);
-}
-
-std::string position_text(const Vec3& x) {
-  std::ostringstream o;
-  o.precision(6);
-  o << "(" << x.x() << ", " << x.y() << ", " << x.z() << ") m";
-  return o.str();
-}
-
-}  // namespace
+using detail::gather;
+using detail::grid_box;
+using detail::hydrostatic_gravity;
+using detail::support_of;
+using detail::up_direction;
 
 Wcsph::Wcsph(const Settings& settings, const SimState& initial)
     : settings_(settings), grid_(grid_box(settings, initial), support_of(settings), 2) {
@@ -113,18 +59,7 @@ void Wcsph::initialise(SimState& st, Log& log) {
     bottom = std::min(bottom, e);
     umax = std::max(umax, ps.velocity[i].norm());
   }
-  if (nfluid == 0) throw InputError("sph-solve: the fluid set is empty: nothing to simulate");
-  const DomainSettings& dom = settings_.domain;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.kind[i] != Kind::Fluid) continue;
-    const Vec3& x = ps.position[i];
-    for (int k = 0; k < 3; ++k)
-      if (x[k] < dom.min[k] || x[k] > dom.max[k])
-        throw InputError("sph-solve: fluid particle " + std::to_string(ps.id[i]) + " at " +
-                         position_text(x) + " is outside the domain on axis " +
-                         std::string(1, char('x' + k)) +
-                         "; enlarge domain.min/domain.max in the case file");
-  }
+  detail::check_fluid_inside(settings_, ps);
   const double level = ph.has_hydrostatic_level ? ph.hydrostatic_level : top + 0.5 * dr;
   st.hydrostatic_level = level;
 
@@ -179,14 +114,7 @@ void Wcsph::initialise(SimState& st, Log& log) {
 void Wcsph::prepare(SimState& st) {
   ParticleSet& ps = st.particles;
   const PhysicsSettings& ph = settings_.physics;
-  const auto r = spatial::sort_particles(grid_, ps, false);
-  // advance() deletes particles past open faces and refuses any other exit, and the grid box
-  // holds the domain plus a support: a particle outside it is a bug, not a policy.
-  if (!r.outside_ids.empty())
-    throw GuardFailure("step " + std::to_string(st.step) + ": particle " +
-                           std::to_string(r.outside_ids.front()) +
-                           " is outside the solver's box (internal error)",
-                       st.step, r.outside_ids.front());
+  detail::sort_or_fail(grid_, ps, st.step);
   const std::size_t n = ps.size();
   if (st.density_prev.size() == n && st.velocity_prev.size() == n) {
     // drho_ and u_new_ are free until advance() fills them: no extra buffer per particle.
@@ -379,18 +307,7 @@ StepInfo Wcsph::advance(SimState& st) {
     }
     info.dt = time_step(st, info);
     const double dt = info.dt;
-    if (settings_.time.dt_fixed <= 0) {
-      const double floor = settings_.time.dt_min > 0 ? settings_.time.dt_min
-                           : st.dt_first > 0         ? 1e-3 * st.dt_first
-                                                     : 0;
-      if (!(dt >= floor) || !std::isfinite(dt)) {
-        std::ostringstream o;
-        o << "step " << st.step << ", t = " << st.time << " s: the time step " << dt
-          << " s fell below the floor " << floor << " s (limit: " << info.dt_limit
-          << "; max |a| = " << info.max_accel << " m/s^2): the flow is blowing up";
-        throw GuardFailure(o.str(), st.step, 0);
-      }
-    }
+    detail::check_time_step(settings_, st, info, "max |a| = " + std::to_string(info.max_accel) + " m/s^2");
 
     // u_{n+1} for the fluid; boundary particles keep theirs (zero).
     for (std::size_t i = 0; i < n; ++i) {
@@ -403,7 +320,7 @@ StepInfo Wcsph::advance(SimState& st) {
       if (!u_new_[i].allFinite()) {
         std::ostringstream o;
         o << "step " << st.step << ", t = " << st.time << " s: fluid particle " << ps.id[i]
-          << " at " << position_text(ps.position[i])
+          << " at " << detail::position_text(ps.position[i])
           << " got a non-finite velocity (NaN/Inf in its forces)";
         throw GuardFailure(o.str(), st.step, ps.id[i]);
       }
@@ -416,7 +333,6 @@ StepInfo Wcsph::advance(SimState& st) {
 
   // Check everything before writing anything.
   const double dt = info.dt;
-  const DomainSettings& dom = settings_.domain;
   // The new density, and a fluid particle's displacement: symplectic dt u_{n+1}; Verlet
   // dt u_n + dt^2/2 a_n (Verlet's position update, DualSPHysics's too).
   const auto density_new = [&](std::size_t i) {
@@ -434,78 +350,16 @@ StepInfo Wcsph::advance(SimState& st) {
     if (!(rho > 0) || !std::isfinite(rho)) {
       std::ostringstream o;
       o << "step " << st.step << ", t = " << st.time << " s: " << kind_name(ps.kind[i])
-        << " particle " << ps.id[i] << " at " << position_text(ps.position[i])
+        << " particle " << ps.id[i] << " at " << detail::position_text(ps.position[i])
         << " got the density " << rho << " kg/m^3 (NaN, Inf or not positive)";
       throw GuardFailure(o.str(), st.step, ps.id[i]);
     }
     if (ps.kind[i] != Kind::Fluid) continue;
     Vec3 x = ps.position[i] + displacement(i);
     if (ph.shifting && !shift_.empty()) x += shift_[i];
-    // The wall constraint (docs/wcsph.md): a fluid particle may not come closer than kWallGap dr
-    // to the plane of a nearby wall particle (its normal points into the fluid), nor pass
-    // behind it, when it lies within one spacing of it sideways and less
-    // than one spacing behind the plane (deeper means it is beside a convex edge, not leaking
-    // through the face: left alone). Pressure alone does not stop a fast particle in a thin, unpressurised sheet
-    // from slipping between wall particles (seen with both wall treatments in the SPHERIC dam
-    // break); this puts it back and removes its velocity into the wall. One wall particle per
-    // face near it (a corner has three). Counted: StepInfo::constrained.
-    {
-      bool moved = false;
-      // The tile: one spacing sideways, not half, because the nearest particle of a face near
-      // an edge is often the edge's own particle (filed under another normal), so the face's
-      // nearest one may be a spacing away.
-      const double gap = kWallGap * settings_.dr, tile = 1.0 * settings_.dr;
-      // Two sweeps: a push off one face can put the particle behind another (a corner, or an
-      // edge particle whose normal is the mean of its faces').
-      for (int sweep = 0; sweep < 2 * detail::kWallSlots; ++sweep) {
-        const int k = sweep % detail::kWallSlots;
-        const std::uint32_t w = wall_slot_[detail::kWallSlots * i + k];
-        if (w == detail::kNoSlot) continue;
-        const Vec3& nw = ps.normal[w];
-        if (nw.squaredNorm() < 0.5) continue;
-        const Vec3 rel = x - ps.position[w];
-        const double d = rel.dot(nw);
-        if (d >= gap || d < -settings_.dr) continue;
-        if ((rel - d * nw).lpNorm<Eigen::Infinity>() > tile) continue;
-        x += (gap - d) * nw;
-        const double un = u_new_[i].dot(nw);
-        if (un < 0) u_new_[i] -= un * nw;
-        moved = true;
-      }
-      if (moved) {
-        fix_.push_back({i, x});
-        ++info.constrained;
-      }
-    }
-    if (!x.allFinite()) {
-      std::ostringstream o;
-      o << "step " << st.step << ", t = " << st.time << " s: fluid particle " << ps.id[i]
-        << " got a non-finite position";
-      throw GuardFailure(o.str(), st.step, ps.id[i]);
-    }
-    for (int f = 0; f < 6; ++f) {
-      const int k = f / 2;
-      const FacePolicy pol = dom.faces[f];
-      if (pol == FacePolicy::Periodic) continue;
-      // A wall face holds the wall layer on the face and fictitious layers behind it: the
-      // dynamic boundary lets an impacting particle touch the wall layer, so a wall face is
-      // crossed only past half a spacing behind it (towards the first fictitious layer).
-      // Open and stop faces have no particles: crossed at the face itself.
-      const double tol = pol == FacePolicy::Wall ? 0.5 * settings_.dr : 0.0;
-      const bool out = (f % 2 == 0) ? x[k] < dom.min[k] - tol : x[k] > dom.max[k] + tol;
-      if (!out) continue;
-      if (pol == FacePolicy::Open) {
-        if (leaving_.empty() || leaving_.back() != i) leaving_.push_back(i);
-        continue;
-      }
-      std::ostringstream o;
-      o << "step " << st.step << ", t = " << st.time << " s: fluid particle " << ps.id[i]
-        << " would leave the domain through the " << (pol == FacePolicy::Stop ? "stop" : "wall")
-        << " face " << face_name(f) << " at " << position_text(x)
-        << (pol == FacePolicy::Wall ? " (a leak through a wall: check the wall layers and dr)"
-                                    : "");
-      throw GuardFailure(o.str(), st.step, ps.id[i]);
-    }
+    if (detail::settle_position(settings_, ps, wall_slot_.data() + detail::kWallSlots * i, i, x,
+                                u_new_[i], st.step, st.time, fix_, info.constrained))
+      leaving_.push_back(i);
   }
 
   // Commit.
@@ -534,16 +388,7 @@ StepInfo Wcsph::advance(SimState& st) {
   if (!leaving_.empty()) {
     // Particles past an open face (found by the checks above): deleted now and counted; the
     // rest keep their order.
-    keep_.clear();
-    std::size_t next = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (next < leaving_.size() && leaving_[next] == i) {
-        ++next;
-        continue;
-      }
-      keep_.push_back(i);
-    }
-    ps.permute(keep_);
+    detail::delete_particles(ps, leaving_, keep_);
     if (verlet) {  // drho_ and u_new_ are spent: their storage serves the gather
       gather(st.density_prev, keep_, drho_);
       gather(st.velocity_prev, keep_, u_new_);

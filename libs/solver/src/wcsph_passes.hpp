@@ -4,6 +4,8 @@
 // particles are skipped: fixed walls exchange nothing in the dynamic boundary.
 #include "sphworks/sph/wcsph_terms.hpp"
 
+#include "step_guards.hpp"
+
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -11,9 +13,6 @@
 #include <cstdint>
 
 namespace sphworks::solver::detail {
-
-inline constexpr int kWallSlots = 3;
-inline constexpr std::uint32_t kNoSlot = 0xffffffffu;
 
 /// Momentum: pressure bracket, laminar viscosity, artificial viscosity; force F_ab on a and
 /// -F_ab on b (conservative), and per particle the largest h |u_ab.r_ab|/(r^2+eta^2) (the
@@ -40,30 +39,7 @@ struct MomentumFunctor {
   float* slot_d2;
 
   void remember_wall(std::size_t f, std::size_t w, double r2) const {
-    std::uint32_t* s = slot + kWallSlots * f;
-    float* d = slot_d2 + kWallSlots * f;
-    const auto d2 = static_cast<float>(r2);
-    for (int k = 0; k < kWallSlots; ++k)
-      if (s[k] != kNoSlot && normal[s[k]].dot(normal[w]) > 0.9) {  // the same face
-        if (d2 < d[k]) {
-          s[k] = static_cast<std::uint32_t>(w);
-          d[k] = d2;
-        }
-        return;
-      }
-    int far = 0;
-    for (int k = 0; k < kWallSlots; ++k) {
-      if (s[k] == kNoSlot) {
-        s[k] = static_cast<std::uint32_t>(w);
-        d[k] = d2;
-        return;
-      }
-      if (d[k] > d[far]) far = k;
-    }
-    if (d2 < d[far]) {
-      s[far] = static_cast<std::uint32_t>(w);
-      d[far] = d2;
-    }
+    detail::remember_wall(slot, slot_d2, normal, f, w, r2);
   }
 
   [[gnu::always_inline]] void operator()(std::size_t a, std::size_t b, const Vec3& r_ab,

@@ -44,6 +44,32 @@ struct PhysicsSettings {
   double hydrostatic_level = 0;  ///< m, along -gravity
 };
 
+/// Which scheme advances the particles (scheme.hpp).
+enum class SchemeName { Wcsph, Isph };
+/// ISPH's pressure gradient in the corrector (design §5, eq. 24 and its alternatives).
+enum class PressureGradient { Symmetric, Difference, Corrected };
+/// ISPH's preconditioner of BiCGSTAB.
+enum class PpeMethod { BoomerAmg, Jacobi };
+
+/// ISPH only (docs/isph.md).
+struct IsphSettings {
+  double tolerance = 1e-8;  ///< relative residual of the pressure Poisson solve
+  int max_iterations = 500;
+  PpeMethod preconditioner = PpeMethod::BoomerAmg;
+  PressureGradient gradient = PressureGradient::Corrected;
+  /// The PPE reproduces the hydrostatic pressure exactly: the stencil's first moment against
+  /// rho0 g, and p = 0 half a spacing beyond the surface particles (sph/ppe.hpp).
+  bool hydrostatic_consistency = true;
+  /// Wall rows: extrapolated from the fluid (true) or eq. 23 with u*_wall = dt g (Lee et al.).
+  bool extrapolated_walls = true;
+  /// Negative pressures of the solve set to 0 before the corrector (water in tension next to
+  /// air cavitates; docs/isph.md).
+  bool clamp_negative = true;
+  double u_ref = 0;              ///< m/s, U of eq. 25 is max(u_ref, max |u|); 0: sqrt(2 g H)
+  double surface_fraction = 0;   ///< free surface below this fraction of the lattice div r; 0: per kernel
+  bool marrone = true;           ///< free surface by Marrone et al. 2010 instead of div r
+};
+
 /// The time update (design §5): symplectic order (two pair passes per step) or Verlet (one).
 enum class TimeScheme { Symplectic, Verlet };
 
@@ -75,6 +101,8 @@ struct OutputSettings {
 struct Settings {
   std::string case_name;
   double dr = 0;
+  SchemeName scheme = SchemeName::Wcsph;
+  IsphSettings isph;
   PhysicsSettings physics;
   TimeSettings time;
   DomainSettings domain;
@@ -95,9 +123,14 @@ const char* face_name(int face);
 Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
                           const Vec3& domain_max);
 
-/// The value a preset gives a solver key ("" when the preset leaves it to the table), as a TOML
-/// literal: for docs and the log.
-std::string preset_value(const std::string& preset, const std::string& key);
+/// The value a preset of a scheme ("wcsph" or "isph") gives a solver key ("" when the preset
+/// leaves it to the table), as a TOML literal: for docs and the log.
+std::string preset_value(const std::string& scheme, const std::string& preset,
+                         const std::string& key);
+/// The WCSPH presets' values.
+inline std::string preset_value(const std::string& preset, const std::string& key) {
+  return preset_value("wcsph", preset, key);
+}
 
 /// The laminar term's discrete-to-exact ratio on the infinite simple-cubic lattice of spacing dr
 /// (uniform density, volumes dr^3): its x-acceleration on u = z^2 e_x, divided by nu lap u = 2 nu,

@@ -19,7 +19,7 @@
 //              guard (GuardFailure) leaves the state at t_n, ready for a checkpoint.
 // Walls (wall and fictitious particles) never move; pairs of two boundary particles are
 // skipped (they exchange nothing in the dynamic boundary).
-#include "sphworks/core/error.hpp"
+#include "sphworks/solver/scheme.hpp"
 #include "sphworks/solver/settings.hpp"
 #include "sphworks/solver/state.hpp"
 #include "sphworks/spatial/cell_grid.hpp"
@@ -39,49 +39,27 @@ class Log;
 
 namespace sphworks::solver {
 
-/// A guard of design §5b tripped: the run must stop. The state is still the last good one.
-class GuardFailure : public Error {
- public:
-  GuardFailure(std::string message, std::int64_t step, std::uint64_t id)
-      : Error(std::move(message)), step_(step), id_(id) {}
-  std::int64_t step() const { return step_; }
-  std::uint64_t particle_id() const { return id_; }
-
- private:
-  std::int64_t step_;
-  std::uint64_t id_;
-};
-
-struct StepInfo {
-  double dt = 0;
-  const char* dt_limit = "fixed";  ///< which limit of eq. 25 set dt
-  double max_speed = 0;            ///< m/s, fluid, at t_n
-  double max_accel = 0;            ///< m/s^2, fluid, at t_n
-  std::int64_t deleted = 0;        ///< fluid particles deleted at open faces by this step
-  std::int64_t constrained = 0;    ///< fluid particles put back in front of a wall this step
-};
-
-class Wcsph {
+class Wcsph final : public Scheme {
  public:
   /// The grid's box: the domain, grown on non-periodic axes to hold every particle of the
   /// initial state plus one kernel support.
   Wcsph(const Settings& settings, const SimState& initial);
-  ~Wcsph();
+  ~Wcsph() override;
 
   /// t = 0 only: resolves c0, the hydrostatic density of fluid and wet walls, masses from
   /// densities and volumes. Logs what it did.
-  void initialise(SimState& state, Log& log);
+  void initialise(SimState& state, Log& log) override;
   /// Sorts and computes what the step needs at t_n (see the header comment).
-  void prepare(SimState& state);
+  void prepare(SimState& state) override;
   /// Advances the prepared state by one step; throws GuardFailure.
-  StepInfo advance(SimState& state);
+  StepInfo advance(SimState& state) override;
 
   const Settings& settings() const { return settings_; }
-  const spatial::CellGrid& grid() const { return grid_; }
+  const spatial::CellGrid& grid() const override { return grid_; }
   /// Force of the fluid on each body (index = the particles' body field) at t_n, N, after
   /// advance() (summed before any deletion, body_forces.hpp).
-  const std::vector<Vec3>& body_forces() const { return body_force_; }
-  int num_bodies() const { return num_bodies_; }
+  const std::vector<Vec3>& body_forces() const override { return body_force_; }
+  int num_bodies() const override { return num_bodies_; }
   double h() const { return settings_.h(); }
   double support() const;
 
@@ -99,8 +77,6 @@ class Wcsph {
   std::vector<double> drho_, visc_, rho_h_, scratch_, scratch2_, div_, p_rho2_, vol_;
   std::vector<std::uint8_t> surface_;
   std::vector<std::size_t> keep_, leaving_;
-  /// Smallest distance of a fluid particle in front of a wall particle's plane, dr.
-  static constexpr double kWallGap = 0.1;
   std::vector<std::uint32_t> wall_slot_;  // kWallSlots per particle (wcsph_passes.hpp)
   std::vector<float> wall_d2_;
   std::vector<std::pair<std::size_t, Vec3>> fix_;

@@ -1,0 +1,69 @@
+#pragma once
+// The ISPH projection scheme of design §5 (eqs 17-24, 16, 27) on one process with OpenMP
+// threads; the pressure Poisson equation through hypre (docs/isph.md).
+//
+// One step, from the state at t_n:
+//   prepare()  periodic wrap, cell list and canonical (cell, id) order; free-surface flags by
+//              div r (eq. 27); the kernel-gradient correction (corrected gradient); shifting
+//              vectors (option). The pressure is the last solve's (hydrostatic at t = 0).
+//   advance()  time step (fixed, or eq. 25 with U = max(U_ref, max |u|));
+//              predictor  u* = u_n + dt (g + nu lap u)        (eq. 22; walls u* = dt g)
+//              PPE        -lap p = -(rho0/dt) div u*          (eq. 23, sph/ppe.hpp)
+//              corrector  u_{n+1} = u* - (dt/rho0) grad p     (eq. 24 or its alternatives)
+//              positions  r_{n+1} = r_n + dt u_{n+1} (+ shift) (eq. 16), the wall constraint
+//              and the face policies of step_guards.hpp.
+//              Nothing is written into the state before every guard has passed (a solve that
+//              does not converge is a guard): GuardFailure leaves the state at t_n.
+// The density stays rho0; walls never move.
+#include "sphworks/solver/scheme.hpp"
+#include "sphworks/sph/ppe.hpp"
+#include "sphworks/sph/shifting.hpp"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <vector>
+
+namespace sphworks::solver {
+
+class PpeSolver;
+
+class Isph final : public Scheme {
+ public:
+  Isph(const Settings& settings, const SimState& initial);
+  ~Isph() override;
+
+  void initialise(SimState& state, Log& log) override;
+  void prepare(SimState& state) override;
+  StepInfo advance(SimState& state) override;
+  const spatial::CellGrid& grid() const override { return grid_; }
+  const std::vector<Vec3>& body_forces() const override { return body_force_; }
+  int num_bodies() const override { return num_bodies_; }
+
+  /// The last step's system and solution (tests: the residual, the roles).
+  const sph::PpeSystem& system() const { return sys_; }
+  const std::vector<double>& solution() const { return x_; }
+
+ private:
+  double time_step(const SimState& state, StepInfo& info) const;
+
+  Settings settings_;
+  spatial::CellGrid grid_;
+  std::unique_ptr<PpeSolver> ppe_;
+  int num_bodies_ = 0;
+  double wall_bottom_ = 0;  // m, lowest boundary particle along -g (+inf: none)
+  std::vector<Vec3> body_force_;
+  std::vector<Vec3> force_, u_star_, u_new_, visc_acc_, shift_, grad_p_, void_, normal_, grad_;
+  std::vector<double> div_, p_new_, x_, p_dir_;
+  std::vector<std::uint8_t> surface_;
+  std::vector<std::int64_t> parent_, index_of_id_;
+  std::vector<std::uint32_t> wall_slot_;
+  std::vector<float> wall_d2_;
+  std::vector<std::pair<std::size_t, Vec3>> fix_;
+  std::vector<std::size_t> keep_, leaving_;
+  std::vector<Eigen::Matrix3d> kgc_;
+  sph::PpeSystem sys_;
+  sph::ShiftingWorkspace shift_ws_;
+};
+
+}  // namespace sphworks::solver

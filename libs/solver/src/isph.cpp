@@ -1,0 +1,338 @@
+// The ISPH step: prepare (sort, free surface, correction, shifting) and advance (predictor,
+// pressure Poisson solve, corrector, positions). docs/isph.md.
+#include "sphworks/solver/isph.hpp"
+
+#include "sphworks/core/log.hpp"
+#include "sphworks/solver/body_forces.hpp"
+#include "sphworks/solver/ppe_solver.hpp"
+#include "sphworks/spatial/pair_loop.hpp"
+#include "sphworks/sph/free_surface.hpp"
+#include "sphworks/sph/free_surface_marrone.hpp"
+#include "sphworks/sph/isph_terms.hpp"
+#include "sphworks/sph/kernel_correction.hpp"
+#include "sphworks/sph/kernels.hpp"
+#include "sphworks/sph/wcsph_terms.hpp"
+
+#include "scheme_common.hpp"
+#include "step_guards.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace sphworks::solver {
+
+namespace {
+
+PpeSolverSettings solver_settings(const Settings& s) {
+  PpeSolverSettings p;
+  p.tolerance = s.isph.tolerance;
+  p.max_iterations = s.isph.max_iterations;
+  p.preconditioner = s.isph.preconditioner == PpeMethod::Jacobi ? PpePreconditioner::Jacobi
+                                                                 : PpePreconditioner::BoomerAmg;
+  return p;
+}
+
+// Lowest elevation (along -g) of the boundary particles, which never move: the depth scale of
+// U_ref = sqrt(2 g H) is the hydrostatic level above it. +inf without walls.
+double lowest_wall(const Settings& s, const SimState& st) {
+  const Vec3 up = detail::up_direction(detail::hydrostatic_gravity(s));
+  double lo = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < st.particles.size(); ++i)
+    if (st.particles.kind[i] != Kind::Fluid) lo = std::min(lo, up.dot(st.particles.position[i]));
+  return lo;
+}
+
+}  // namespace
+
+Isph::Isph(const Settings& settings, const SimState& initial)
+    : settings_(settings),
+      grid_(detail::grid_box(settings, initial), detail::support_of(settings), 2),
+      ppe_(std::make_unique<PpeSolver>(solver_settings(settings))) {
+  for (std::int32_t b : initial.particles.body) num_bodies_ = std::max(num_bodies_, b + 1);
+  wall_bottom_ = lowest_wall(settings, initial);
+}
+
+Isph::~Isph() = default;
+
+void Isph::initialise(SimState& st, Log& log) {
+  ParticleSet& ps = st.particles;
+  const PhysicsSettings& ph = settings_.physics;
+  const Vec3 gh = detail::hydrostatic_gravity(settings_);
+  const double dr = settings_.dr, g = gh.norm();
+  const Vec3 up = detail::up_direction(gh);
+  detail::check_fluid_inside(settings_, ps);
+  double top = -std::numeric_limits<double>::infinity();
+  std::size_t nfluid = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.kind[i] == Kind::Fluid) {
+      ++nfluid;
+      top = std::max(top, up.dot(ps.position[i]));
+    }
+  const double level = ph.has_hydrostatic_level ? ph.hydrostatic_level : top + 0.5 * dr;
+  st.hydrostatic_level = level;
+  st.c0 = 0;  // incompressible
+  // Density rho0 everywhere (masses from the sampling volumes); pressure hydrostatic below the
+  // level for every particle (the first solve's initial guess, and what t = 0 outputs show).
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    double vol = ps.volume[i];
+    if (!(vol > 0)) vol = dr * dr * dr;
+    ps.volume[i] = vol;
+    ps.density[i] = ph.rho0;
+    ps.mass[i] = ph.rho0 * vol;
+    if (ps.kind[i] != Kind::Fluid) ps.velocity[i] = Vec3::Zero();
+    ps.pressure[i] = ph.rho0 * g * std::max(level - up.dot(ps.position[i]), 0.0);
+  }
+  log.info("initial state: rho0 everywhere, hydrostatic pressure below z = ", level, " m (",
+           nfluid, " fluid, ", ps.size() - nfluid, " wall and fictitious particles)");
+}
+
+void Isph::prepare(SimState& st) {
+  ParticleSet& ps = st.particles;
+  const PhysicsSettings& ph = settings_.physics;
+  detail::sort_or_fail(grid_, ps, st.step);
+  const std::size_t n = ps.size();
+  sph::parent_indices(ps, parent_, index_of_id_);
+  div_.resize(n);
+  surface_.resize(n);
+  sph::with_kernel(ph.kernel, settings_.h(), [&](const auto& kernel) {
+    if (settings_.isph.marrone) {
+      normal_.resize(n);
+      sph::marrone_surface_flags(kernel, grid_, ps, sph::MarroneParams{}, div_, normal_, surface_,
+                                 settings_.threads);
+    } else {
+      sph::FreeSurfaceParams fp;
+      fp.dr = settings_.dr;
+      fp.fraction = settings_.isph.surface_fraction;
+      sph::free_surface_flags(kernel, grid_, ps, fp, div_, surface_, settings_.threads);
+    }
+    const bool hydrostatic = settings_.isph.hydrostatic_consistency;
+    if (settings_.isph.gradient == PressureGradient::Corrected) {
+      kgc_.resize(n);
+      sph::kernel_correction(kernel, grid_, ps, kgc_, {}, settings_.threads);
+    }
+    if (hydrostatic) {
+      // The hydrostatic gradient rho0 g stands for the pressure gradient in the consistency
+      // terms (sph/ppe.hpp): it makes still water exact. The lagged gradient of p_n would also
+      // correct the dynamic part, but it feeds an impact's pressure back into the next step's
+      // source and blew the SPHERIC dam break up at the back-wall impact (docs/isph.md).
+      const Vec3 G = ph.rho0 * detail::hydrostatic_gravity(settings_);
+      grad_p_.assign(n, G);
+      p_dir_.assign(n, 0.0);
+      const Kind* kind = ps.kind.data();
+      if (!settings_.isph.marrone) {
+        void_.assign(n, Vec3::Zero());
+        spatial::for_each_neighbour(
+            grid_, std::span<const Vec3>(ps.position), kernel.support(),
+            [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
+              if (kind[a] != Kind::Fluid || !(r2 > 0)) return;
+              const double r = std::sqrt(r2);
+              void_[a] -= (ps.mass[b] / ph.rho0 * kernel.dW(r) / r) * r_ab;
+            },
+            settings_.threads);
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        if (kind[i] != Kind::Fluid || !surface_[i]) continue;
+        // Marrone's normal where it ran (renormalised), else the plain void direction.
+        const Vec3 nv = settings_.isph.marrone ? normal_[i] : void_[i];
+        const double vn = nv.norm();
+        if (vn > 0) p_dir_[i] = std::max(0.0, -0.5 * settings_.dr * G.dot(nv / vn));
+      }
+    }
+    if (ph.shifting) {
+      // Skillen et al. 2013 with Lind's free-surface treatment, as in WCSPH (docs/wcsph.md),
+      // with the previous step's dt.
+      shift_.resize(n);
+      sph::ShiftingParams sp;
+      sp.dr = settings_.dr;
+      sp.law = sph::ShiftingLaw::Skillen;
+      sp.A = ph.shifting_coefficient;
+      sp.dt = st.dt > 0 ? st.dt : settings_.time.dt_fixed;
+      if (sp.dt > 0)
+        sph::shifting(kernel, grid_, ps, sp, surface_, {}, shift_, shift_ws_, settings_.threads);
+      else
+        std::fill(shift_.begin(), shift_.end(), Vec3::Zero());
+    }
+  });
+}
+
+double Isph::time_step(const SimState& st, StepInfo& info) const {
+  if (settings_.time.dt_fixed > 0) {
+    info.dt_limit = "fixed";
+    return settings_.time.dt_fixed;
+  }
+  const double h = settings_.h();
+  const double g = detail::hydrostatic_gravity(settings_).norm();
+  double u_ref = settings_.isph.u_ref;
+  if (!(u_ref > 0) && std::isfinite(wall_bottom_))
+    u_ref = std::sqrt(2 * g * std::max(st.hydrostatic_level - wall_bottom_, 0.0));
+  const double U = std::max(u_ref, info.max_speed);
+  double dt = std::numeric_limits<double>::infinity();
+  if (U > 0) {
+    dt = 0.4 * h / U;
+    info.dt_limit = "velocity (0.4 h/U)";
+  }
+  const double F = std::max(st.accel_prev, settings_.physics.gravity.norm());
+  if (F > 0 && 0.25 * std::sqrt(h / F) < dt) {
+    dt = 0.25 * std::sqrt(h / F);
+    info.dt_limit = "acceleration (0.25 sqrt(h/F))";
+  }
+  const double nu = settings_.physics.laminar_factor > 0 ? settings_.physics.nu : 0;
+  if (nu > 0 && 0.125 * h * h / nu < dt) {
+    dt = 0.125 * h * h / nu;
+    info.dt_limit = "viscosity (0.125 h^2/nu)";
+  }
+  if (!std::isfinite(dt))
+    throw InputError("sph-solve: ISPH has no time-step limit here (no velocity, no gravity, no "
+                     "viscosity): set solver.dt or solver.u_ref in the case file");
+  return settings_.time.cfl * dt;
+}
+
+StepInfo Isph::advance(SimState& st) {
+  ParticleSet& ps = st.particles;
+  const PhysicsSettings& ph = settings_.physics;
+  const std::size_t n = ps.size();
+  const double h = settings_.h(), rho0 = ph.rho0;
+  const int threads = settings_.threads;
+  const Vec3 g = ph.gravity;
+  StepInfo info;
+  for (std::size_t i = 0; i < n; ++i)
+    if (ps.kind[i] == Kind::Fluid) info.max_speed = std::max(info.max_speed, ps.velocity[i].norm());
+  info.dt = time_step(st, info);
+  const double dt = info.dt;
+  detail::check_time_step(settings_, st, info, "max |u| = " + std::to_string(info.max_speed) + " m/s");
+
+  visc_acc_.assign(n, Vec3::Zero());
+  force_.assign(n, Vec3::Zero());
+  u_star_.resize(n);
+  u_new_.resize(n);
+  p_new_.assign(n, 0.0);
+  wall_slot_.assign(detail::kWallSlots * n, detail::kNoSlot);
+  wall_d2_.assign(detail::kWallSlots * n, std::numeric_limits<float>::infinity());
+  const Kind* kind = ps.kind.data();
+  const Vec3* u = ps.velocity.data();
+  const double* m = ps.mass.data();
+  const double eta2 = sph::eta2_of(h);
+  const double visc = 0.5 * ph.laminar_factor * ph.nu;  // K nu / (rho_a + rho_b) times rho0
+
+  sph::with_kernel(ph.kernel, h, [&](const auto& kernel) {
+    const double R = kernel.support();
+    // Predictor (eq. 22): the laminar term and, for the wall constraint, the nearest wall
+    // particles of each fluid particle.
+    spatial::for_each_neighbour(
+        grid_, std::span<const Vec3>(ps.position), R,
+        [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
+          if (kind[a] != Kind::Fluid || !(r2 > 0)) return;
+          if (kind[b] == Kind::Wall)
+            detail::remember_wall(wall_slot_.data(), wall_d2_.data(), ps.normal.data(), a, b, r2);
+          if (visc == 0) return;
+          const double r = std::sqrt(r2);
+          const Vec3 gw = (kernel.dW(r) / r) * r_ab;
+          visc_acc_[a] += (visc * (m[b] / rho0) * (u[a] - u[b]).dot(r_ab) / (r2 + eta2)) * gw;
+        },
+        threads);
+    for (std::size_t i = 0; i < n; ++i)
+      u_star_[i] = kind[i] == Kind::Fluid ? Vec3(u[i] + dt * (g + visc_acc_[i])) : Vec3(u[i] + dt * g);
+
+    // Pressure Poisson equation (eq. 23), solved from the last pressure.
+    sph::PpeParams pp{rho0, dt, g, settings_.isph.extrapolated_walls};
+    sph::PpeConsistency lin;
+    if (settings_.isph.hydrostatic_consistency) lin = {grad_p_, p_dir_};
+    sph::assemble_ppe(kernel, grid_, ps, pp, u_star_, surface_, parent_, sys_, threads, lin);
+    const std::size_t rows = sys_.particle_of.size();
+    x_.resize(rows);
+    for (std::size_t r = 0; r < rows; ++r) {
+      const std::size_t i = sys_.particle_of[r];
+      x_[r] = ps.pressure[i];
+    }
+    const PpeSolveReport rep = ppe_->solve(sys_.A, sys_.b, x_);
+    info.ppe_iterations = rep.iterations;
+    info.ppe_residual = sph::relative_residual(sys_.A, sys_.b, x_);
+    info.ppe_setup_seconds = rep.setup_seconds;
+    info.ppe_solve_seconds = rep.solve_seconds;
+    info.ppe_rows = rows;
+    info.ppe_surface = sys_.dirichlet;
+    // The solver's own residual is a recurrence; the recomputed one decides (a little slack for
+    // the rounding of the recomputation).
+    if (!rep.converged || !(info.ppe_residual <= 10 * settings_.isph.tolerance)) {
+      std::ostringstream o;
+      o << "step " << st.step << ", t = " << st.time << " s: the pressure Poisson solve did not "
+        << "converge (" << rep.iterations << " iterations, relative residual "
+        << info.ppe_residual << " > solver.ppe_tolerance " << settings_.isph.tolerance
+        << "): raise solver.ppe_max_iterations, or check the flow (a blow-up shows as a huge "
+           "source)";
+      throw GuardFailure(o.str(), st.step, 0);
+    }
+    sph::scatter_pressure(sys_, ps, pp, parent_, x_, p_new_);
+    // Fluid only: a wall particle above the water line carries the linear extension of the
+    // hydrostatic pressure (negative there), which the contact line needs to stay still.
+    if (settings_.isph.clamp_negative)
+      for (std::size_t i = 0; i < n; ++i)
+        if (ps.kind[i] == Kind::Fluid) p_new_[i] = std::max(p_new_[i], 0.0);
+
+    // Corrector (eq. 24 or its alternatives) for the fluid, and the pressure force on each
+    // boundary particle for forces.csv (sph/isph_terms.hpp).
+    grad_.resize(n);
+    const sph::GradientForm form =
+        settings_.isph.gradient == PressureGradient::Symmetric    ? sph::GradientForm::Symmetric
+        : settings_.isph.gradient == PressureGradient::Difference ? sph::GradientForm::Difference
+                                                                  : sph::GradientForm::Corrected;
+    sph::pressure_gradient(kernel, grid_, ps, rho0, p_new_, form, kgc_, grad_, force_, threads);
+  });
+
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != Kind::Fluid) {
+      u_new_[i] = u[i];
+      continue;
+    }
+    u_new_[i] = u_star_[i] - (dt / rho0) * grad_[i];
+    const double acc = (u_new_[i] - u[i]).norm() / dt;
+    info.max_accel = std::max(info.max_accel, acc);
+    if (!u_new_[i].allFinite()) {
+      std::ostringstream o;
+      o << "step " << st.step << ", t = " << st.time << " s: fluid particle " << ps.id[i]
+        << " at " << detail::position_text(ps.position[i])
+        << " got a non-finite velocity (NaN/Inf in the pressure gradient)";
+      throw GuardFailure(o.str(), st.step, ps.id[i]);
+    }
+  }
+  body_force_ = sum_body_forces(ps, force_, num_bodies_);
+
+  // Positions (eq. 16) and the guards, before anything is written.
+  leaving_.clear();
+  fix_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != Kind::Fluid) continue;
+    Vec3 x = ps.position[i] + dt * u_new_[i];
+    if (ph.shifting && !shift_.empty()) x += shift_[i];
+    if (detail::settle_position(settings_, ps, wall_slot_.data() + detail::kWallSlots * i, i, x,
+                                u_new_[i], st.step, st.time, fix_, info.constrained))
+      leaving_.push_back(i);
+  }
+
+  // Commit.
+  for (std::size_t i = 0; i < n; ++i) {
+    ps.pressure[i] = p_new_[i];
+    if (kind[i] != Kind::Fluid) continue;
+    ps.position[i] += dt * u_new_[i];
+    if (ph.shifting && !shift_.empty()) ps.position[i] += shift_[i];
+    ps.velocity[i] = u_new_[i];
+  }
+  for (const auto& [i, x] : fix_) ps.position[i] = x;
+  st.counters.constrained += info.constrained;
+  if (!leaving_.empty()) {
+    detail::delete_particles(ps, leaving_, keep_);
+    const auto gone = static_cast<std::int64_t>(leaving_.size());
+    info.deleted += gone;
+    st.counters.deleted_open += gone;
+  }
+  st.accel_prev = info.max_accel;
+  if (st.step == 0 || st.dt_first == 0) st.dt_first = dt;
+  st.dt = dt;
+  st.time += dt;
+  st.step += 1;
+  return info;
+}
+
+}  // namespace sphworks::solver

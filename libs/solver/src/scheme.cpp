@@ -1,0 +1,14 @@
+// The scheme of a run, from solver.scheme.
+#include "sphworks/solver/scheme.hpp"
+
+#include "sphworks/solver/isph.hpp"
+#include "sphworks/solver/wcsph.hpp"
+
+namespace sphworks::solver {
+
+std::unique_ptr<Scheme> make_scheme(const Settings& settings, const SimState& initial) {
+  if (settings.scheme == SchemeName::Isph) return std::make_unique<Isph>(settings, initial);
+  return std::make_unique<Wcsph>(settings, initial);
+}
+
+}  // namespace sphworks::solver

@@ -1,0 +1,278 @@
+#pragma once
+// The ISPH pressure Poisson equation (design §5, eq. 23; docs/isph.md), assembled as a sparse
+// matrix with one row per fluid and wall particle (storage order), for a solver library.
+//
+// Eq. 23, Sum_b m_b (p_a - p_b) F_ab = -(rho/(2 dt)) Sum_b m_b u*_ab . grad_a W_ab with
+// F_ab = (r_ab . grad_a W_ab)/(r_ab^2 + eta^2) < 0, is written here multiplied by -2/rho0 (the
+// ISPH density is rho0, V_b = m_b/rho0), which makes it -lap p = -(rho0/dt) div u* with a
+// positive diagonal:
+//
+//   Sum_b c_ab (p_a - p_b) = (rho0/dt) Sum_b V_b u*_ab . grad_a W_ab,   c_ab = -2 V_b F_ab > 0,
+//
+// summed over every neighbour b (fluid, wall, fictitious). Unknowns and conditions:
+//   - a free-surface fluid particle (flag) and a dry wall particle (no fluid neighbour) are
+//     Dirichlet, p = 0 (or a given value, below): an identity row scaled by its own diagonal
+//     sum, and their columns moved to the right-hand side in the other rows;
+//   - wall rows: eq. 23 (Lee et al.) by default, or the extrapolation of PpeParams;
+//   - a fictitious particle has no row: p_f = p_w + rho0 g.(r_f - r_w) from its parent wall
+//     particle w, so its term goes to w's column and rho0 g.(r_f - r_w) to the right-hand side.
+//     Together with u* = u_wall + dt g for every boundary particle (the caller's u*), still water
+//     gives a zero source and the hydrostatic solution: gravity is counted once (design §5).
+//
+// Linear consistency (optional, docs/isph.md "Linear consistency"). The operator is exact for a
+// linear pressure only where the stencil is symmetric: its first moment m_a = Sum_b c_ab r_ab
+// is not zero next to a wall (the wall layer sits dr/2 from the fluid lattice, the fictitious
+// layers dr apart) nor under the free surface, and still water there reads a few per cent off
+// hydrostatic. Given an estimate G_a of the gradient (the solver passes rho0 g), the row's
+// right-hand side gets + m_a . G_a (Taylor: Sum c (p_a - p_b) = m_a . grad p - lap p). And a
+// Dirichlet particle may carry a value instead of 0: the solver puts p = 0 on the free surface
+// itself, half a spacing beyond the surface particle (each particle stands for a cube dr^3
+// around it), i.e. p_s = -(dr/2) G_s . n_s.
+//
+// Assembly by gather (spatial::for_each_neighbour): bit-identical for any thread count. Columns
+// within a row are ascending (a fictitious neighbour merged into its parent's entry).
+#include "sphworks/core/error.hpp"
+#include "sphworks/core/particle_set.hpp"
+#include "sphworks/spatial/cell_grid.hpp"
+#include "sphworks/spatial/pair_loop.hpp"
+#include "sphworks/sph/csr_matrix.hpp"
+#include "sphworks/sph/wcsph_terms.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <utility>
+#include <vector>
+
+namespace sphworks::sph {
+
+struct PpeParams {
+  double rho0 = 1000;
+  double dt = 0;           ///< s, the step the projection is for
+  Vec3 gravity{0, 0, -9.81};
+  /// Wall rows extrapolate the fluid's pressure with the hydrostatic term (Adami et al. 2012
+  /// for fixed walls) instead of eq. 23: exact for still water up to the contact line, where
+  /// eq. 23's wall rows above the water see air on one side (docs/isph.md "Walls").
+  bool extrapolated_walls = false;
+};
+
+/// What a particle is in the system.
+enum class PpeRole : std::uint8_t { Unknown = 0, Dirichlet = 1, Derived = 2 };
+
+/// The assembled system and the map between particles and rows.
+struct PpeSystem {
+  CsrMatrix A;
+  std::vector<double> b;
+  std::vector<std::int64_t> row_of;      ///< per particle: its row, -1 for fictitious
+  std::vector<std::size_t> particle_of;  ///< per row: the particle
+  std::vector<PpeRole> role;             ///< per particle
+  std::size_t unknowns = 0, dirichlet = 0;
+  // Work storage, reused from step to step.
+  std::vector<std::int64_t> offset_, fill_;
+  std::vector<std::pair<std::int64_t, double>> entries_;
+};
+
+/// Storage index of each fictitious particle's parent wall particle (-1 when the parent is not
+/// in the set, or for other kinds), from the ids. index_of_id is work storage.
+inline void parent_indices(const ParticleSet& ps, std::vector<std::int64_t>& out,
+                           std::vector<std::int64_t>& index_of_id) {
+  const std::size_t n = ps.size();
+  std::uint64_t max_id = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (ps.kind[i] == Kind::Wall) max_id = std::max(max_id, ps.id[i]);
+  index_of_id.assign(n == 0 ? 0 : max_id + 1, -1);
+  for (std::size_t i = 0; i < n; ++i)
+    if (ps.kind[i] == Kind::Wall) index_of_id[ps.id[i]] = static_cast<std::int64_t>(i);
+  out.assign(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ps.kind[i] != Kind::Fictitious || ps.parent[i] < 0) continue;
+    const auto p = static_cast<std::uint64_t>(ps.parent[i]);
+    if (p < index_of_id.size()) out[i] = index_of_id[p];
+  }
+}
+
+/// The pressure of a fictitious particle at x_f from its parent's, p_w at x_w.
+inline double fictitious_pressure(const PpeParams& pp, double p_w, const Vec3& x_f,
+                                  const Vec3& x_w) {
+  return p_w + pp.rho0 * pp.gravity.dot(x_f - x_w);
+}
+
+/// The optional inputs of the linear consistency (see the header comment); empty: off.
+struct PpeConsistency {
+  std::span<const Vec3> gradient;         ///< per particle, an estimate of grad p, Pa/m
+  std::span<const double> dirichlet;      ///< per particle, the value of a Dirichlet particle, Pa
+};
+
+/// Assembles the system for the sorted particles of `grid` (cell list on ps.position).
+/// u_star: per particle (boundary particles: u_wall + dt g); surface: per particle, 1 for a
+/// free-surface fluid particle; parent: parent_indices(). Throws Error for inconsistent sizes.
+template <class K>
+void assemble_ppe(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
+                  const PpeParams& pp, std::span<const Vec3> u_star,
+                  std::span<const std::uint8_t> surface, std::span<const std::int64_t> parent,
+                  PpeSystem& sys, int threads = 0, const PpeConsistency& lin = {}) {
+  const std::size_t n = ps.size();
+  if (u_star.size() != n || surface.size() != n || parent.size() != n)
+    throw Error("assemble_ppe: u_star, surface and parent need one entry per particle");
+  if ((!lin.gradient.empty() && lin.gradient.size() != n) ||
+      (!lin.dirichlet.empty() && lin.dirichlet.size() != n))
+    throw Error("assemble_ppe: the consistency inputs need one entry per particle");
+  const bool with_gradient = !lin.gradient.empty();
+  const auto dir_value = [&](std::size_t i) { return lin.dirichlet.empty() ? 0.0 : lin.dirichlet[i]; };
+  if (!(pp.dt > 0)) throw Error("assemble_ppe: the time step must be positive");
+  const Kind* kind = ps.kind.data();
+  const double R = kernel.support();
+  const double eta2 = eta2_of(kernel.h);
+
+  // Roles: fluid and wet walls are unknowns unless on the free surface; dry walls Dirichlet.
+  sys.role.assign(n, PpeRole::Unknown);
+  std::vector<std::uint8_t> wet(n, 0);
+  spatial::for_each_neighbour(
+      grid, std::span<const Vec3>(ps.position), R,
+      [&](std::size_t a, std::size_t b, const Vec3&, double) {
+        if (kind[a] == Kind::Wall && kind[b] == Kind::Fluid) wet[a] = 1;
+      },
+      threads);
+  sys.row_of.assign(n, -1);
+  sys.particle_of.clear();
+  sys.unknowns = sys.dirichlet = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] == Kind::Fictitious) {
+      sys.role[i] = PpeRole::Derived;
+      continue;
+    }
+    const bool dirichlet = kind[i] == Kind::Fluid ? surface[i] != 0 : !wet[i];
+    sys.role[i] = dirichlet ? PpeRole::Dirichlet : PpeRole::Unknown;
+    (dirichlet ? sys.dirichlet : sys.unknowns) += 1;
+    sys.row_of[i] = static_cast<std::int64_t>(sys.particle_of.size());
+    sys.particle_of.push_back(i);
+  }
+  const std::size_t rows = sys.particle_of.size();
+
+  // Entry slots: one per neighbour plus the diagonal, per row.
+  sys.offset_.assign(n + 1, 0);
+  spatial::for_each_neighbour(
+      grid, std::span<const Vec3>(ps.position), R,
+      [&](std::size_t a, std::size_t, const Vec3&, double) {
+        if (sys.row_of[a] >= 0) ++sys.offset_[a + 1];
+      },
+      threads);
+  for (std::size_t i = 0; i < n; ++i)
+    sys.offset_[i + 1] += sys.offset_[i] + (sys.row_of[i] >= 0 ? 1 : 0);
+  sys.entries_.resize(static_cast<std::size_t>(sys.offset_[n]));
+  sys.fill_.assign(n, 0);
+  std::vector<double> diag(n, 0.0), rhs(n, 0.0);
+  std::vector<Vec3> moment(with_gradient ? n : 0, Vec3::Zero());
+
+  const double src = pp.rho0 / pp.dt;
+  const Vec3* x = ps.position.data();
+  spatial::for_each_neighbour(
+      grid, std::span<const Vec3>(ps.position), R,
+      [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
+        const std::int64_t row = sys.row_of[a];
+        if (row < 0 || !(r2 > 0)) return;
+        const double r = std::sqrt(r2);
+        auto& slot = sys.entries_[static_cast<std::size_t>(sys.offset_[a] + 1 + sys.fill_[a]++)];
+        slot = {-1, 0.0};
+        if (pp.extrapolated_walls && kind[a] == Kind::Wall) {
+          // p_w Sum_f W_wf - Sum_f W_wf p_f = Sum_f W_wf rho0 g.(r_w - r_f), fluid f only.
+          if (kind[b] != Kind::Fluid) return;
+          const double wk = kernel.W(r);
+          diag[a] += wk;
+          if (sys.role[a] == PpeRole::Dirichlet) return;
+          rhs[a] += wk * pp.rho0 * pp.gravity.dot(r_ab);
+          if (sys.role[b] != PpeRole::Unknown) {
+            rhs[a] += wk * dir_value(b);
+            return;
+          }
+          slot = {sys.row_of[b], -wk};
+          return;
+        }
+        const double w = kernel.dW(r);
+        const double V = ps.mass[b] / pp.rho0;
+        const double c = -2.0 * V * r * w / (r2 + eta2);
+        diag[a] += c;
+        if (sys.role[a] == PpeRole::Dirichlet) return;
+        rhs[a] += src * V * (w / r) * (u_star[a] - u_star[b]).dot(r_ab);
+        if (with_gradient) moment[a] += c * r_ab;
+        std::size_t t = b;
+        if (kind[b] == Kind::Fictitious) {
+          const std::int64_t wpar = parent[b];
+          if (wpar < 0) return;  // orphan: no pressure of its own (treated as p = 0)
+          t = static_cast<std::size_t>(wpar);
+          rhs[a] += c * pp.rho0 * pp.gravity.dot(x[b] - x[t]);
+        }
+        if (sys.role[t] != PpeRole::Unknown) {  // a known pressure: to the right-hand side
+          rhs[a] += c * dir_value(t);
+          return;
+        }
+        slot = {sys.row_of[t], -c};
+      },
+      threads);
+
+  // Sort and merge each row's entries in place, then compact into CSR.
+  std::vector<std::int64_t> len(n, 0);
+  {
+    const auto ni = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) num_threads(spatial::detail::thread_count(threads))
+    for (std::ptrdiff_t ia = 0; ia < ni; ++ia) {
+      const auto a = static_cast<std::size_t>(ia);
+      if (sys.row_of[a] < 0) continue;
+      auto* e = sys.entries_.data() + sys.offset_[a];
+      const std::int64_t m = sys.offset_[a + 1] - sys.offset_[a];
+      e[0] = {sys.row_of[a], diag[a] > 0 ? diag[a] : 1.0};
+      std::sort(e, e + m);
+      std::int64_t k = 0;
+      for (std::int64_t j = 0; j < m; ++j) {
+        if (e[j].first < 0) continue;
+        if (k > 0 && e[k - 1].first == e[j].first)
+          e[k - 1].second += e[j].second;
+        else
+          e[k++] = e[j];
+      }
+      len[a] = k;
+    }
+  }
+  CsrMatrix& A = sys.A;
+  A.row_begin = 0;
+  A.global_rows = static_cast<std::int64_t>(rows);
+  A.row_ptr.assign(rows + 1, 0);
+  for (std::size_t r = 0; r < rows; ++r) A.row_ptr[r + 1] = A.row_ptr[r] + len[sys.particle_of[r]];
+  A.col.resize(static_cast<std::size_t>(A.row_ptr[rows]));
+  A.value.resize(A.col.size());
+  sys.b.assign(rows, 0.0);
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::size_t a = sys.particle_of[r];
+    const auto* e = sys.entries_.data() + sys.offset_[a];
+    for (std::int64_t k = 0; k < len[a]; ++k) {
+      A.col[static_cast<std::size_t>(A.row_ptr[r] + k)] = e[k].first;
+      A.value[static_cast<std::size_t>(A.row_ptr[r] + k)] = e[k].second;
+    }
+    if (sys.role[a] == PpeRole::Unknown)
+      sys.b[r] = with_gradient ? rhs[a] + moment[a].dot(lin.gradient[a]) : rhs[a];
+    else
+      sys.b[r] = A.value[static_cast<std::size_t>(A.row_ptr[r])] * dir_value(a);  // diagonal only
+  }
+}
+
+/// The pressure of every particle from the solution x (one entry per row): rows directly (a
+/// Dirichlet row's solution is its value), fictitious particles from their parents
+/// (fictitious_pressure), orphans 0.
+inline void scatter_pressure(const PpeSystem& sys, const ParticleSet& ps, const PpeParams& pp,
+                             std::span<const std::int64_t> parent, std::span<const double> x,
+                             std::span<double> p) {
+  const std::size_t n = ps.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (sys.row_of[i] >= 0)
+      p[i] = x[static_cast<std::size_t>(sys.row_of[i])];
+  for (std::size_t i = 0; i < n; ++i) {
+    if (sys.role[i] != PpeRole::Derived) continue;
+    const std::int64_t w = parent[i];
+    p[i] = w < 0 ? 0.0
+                 : fictitious_pressure(pp, p[static_cast<std::size_t>(w)], ps.position[i],
+                                       ps.position[static_cast<std::size_t>(w)]);
+  }
+}
+
+}  // namespace sphworks::sph
