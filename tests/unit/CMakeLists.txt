@@ -75,3 +75,10 @@ sphworks_test(test_solver_ppe SOURCES solver/test_ppe_solver.cpp
 # --- solver: ISPH's pressure equation and projection on lattices (assembly, hypre, corrector) ---
 sphworks_test(test_solver_isph SOURCES solver/test_isph_projection.cpp
   LIBS sphworks::solver sphworks_hypre MPI::MPI_CXX)
+# The same solver tests on 2 ranks (a distributed row block per rank): mpiexec, as root with
+# --allow-run-as-root, and --oversubscribe so that it also runs where fewer cores are free.
+add_test(NAME test_solver_ppe_2_ranks
+  COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
+          $<TARGET_FILE:test_solver_ppe>)
+set_tests_properties(test_solver_ppe_2_ranks PROPERTIES LABELS unit TIMEOUT 300
+  ENVIRONMENT OMP_NUM_THREADS=1)
