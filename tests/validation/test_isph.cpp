@@ -160,6 +160,33 @@ TEST(ISPH_SUITE, StaysStillForOneSecond) {
 }
 
 #ifndef SPHWORKS_ISPH_SEED
+TEST(ISPH_SUITE, RestartContinuesBitForBit) {
+  // 6 steps in one go against 3 + --restart + 3: every field of every particle identical.
+  const fs::path a = sphworks::test::scratch_dir() / "straight", b = a.parent_path() / "restarted";
+  run_tank(a, "", "--until-step 6");
+  run_tank(b, "", "--until-step 3");
+  const std::string log = run_stage("sph-solve", tank_case(), "--run-dir", b,
+                                    "--restart --until-step 6 --set solver.scheme=isph");
+  ASSERT_FALSE(HasFailure()) << log;
+  const auto ca = io::read_checkpoint(a / "out/checkpoint.h5");
+  const auto cb = io::read_checkpoint(b / "out/checkpoint.h5");
+  ASSERT_EQ(ca.particles.meta.step, 6);
+  ASSERT_EQ(cb.particles.meta.step, 6);
+  const ParticleSet& pa = ca.particles.particles;
+  const ParticleSet& pb = cb.particles.particles;
+  ASSERT_EQ(pa.size(), pb.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i)
+    if (pa.id[i] != pb.id[i] || pa.position[i] != pb.position[i] ||
+        pa.velocity[i] != pb.velocity[i] || pa.pressure[i] != pb.pressure[i])
+      ++differ;
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(ca.state.reals.at("time"), cb.state.reals.at("time"));
+  // ppe.csv: the same solves (its timing columns differ, of course).
+  for (const char* col : {"iterations", "relative_residual"})
+    EXPECT_EQ(csv_column(a / "out/ppe.csv", col), csv_column(b / "out/ppe.csv", col)) << col;
+}
+
 TEST(ISPH_SUITE, AmgIterationsDoNotGrowUnderRefinement) {
   // Two steps at dr and dr/2 (variant fine) with each preconditioner; iterations from ppe.csv.
   int amg[2] = {0, 0}, jacobi[2] = {0, 0};
