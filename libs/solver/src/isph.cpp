@@ -320,18 +320,9 @@ StepInfo Isph::advance(SimState& st) {
     ps.velocity[i] = u_new_[i];
   }
   for (const auto& [i, x] : fix_) ps.position[i] = x;
-  st.counters.constrained += info.constrained;
-  if (!leaving_.empty()) {
-    detail::delete_particles(ps, leaving_, keep_);
-    const auto gone = static_cast<std::int64_t>(leaving_.size());
-    info.deleted += gone;
-    st.counters.deleted_open += gone;
-  }
+  if (!leaving_.empty()) detail::delete_particles(ps, leaving_, keep_);
   st.accel_prev = info.max_accel;
-  if (st.step == 0 || st.dt_first == 0) st.dt_first = dt;
-  st.dt = dt;
-  st.time += dt;
-  st.step += 1;
+  detail::finish_step(st, info, leaving_.size(), dt);
   return info;
 }
 

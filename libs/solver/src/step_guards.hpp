@@ -193,6 +193,17 @@ inline void sort_or_fail(spatial::CellGrid& grid, ParticleSet& ps, std::int64_t 
                        step, sorted.outside_ids.front());
 }
 
+/// The end of a committed step: the open-face deletions counted, the clock advanced by dt.
+inline void finish_step(SimState& st, StepInfo& info, std::size_t deleted, double dt) {
+  info.deleted += static_cast<std::int64_t>(deleted);
+  st.counters.deleted_open += static_cast<std::int64_t>(deleted);
+  st.counters.constrained += info.constrained;
+  if (st.step == 0 || st.dt_first == 0) st.dt_first = dt;
+  st.dt = dt;
+  st.time += dt;
+  st.step += 1;
+}
+
 /// Deletes the particles at the (ascending) indices `leaving`; the rest keep their order.
 /// keep is work storage and holds the kept indices on return (for side arrays).
 inline void delete_particles(ParticleSet& ps, const std::vector<std::size_t>& leaving,

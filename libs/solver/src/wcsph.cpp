@@ -384,7 +384,6 @@ StepInfo Wcsph::advance(SimState& st) {
     ps.density[i] = rho;
   }
   for (const auto& [i, x] : fix_) ps.position[i] = x;
-  st.counters.constrained += info.constrained;
   if (!leaving_.empty()) {
     // Particles past an open face (found by the checks above): deleted now and counted; the
     // rest keep their order.
@@ -393,14 +392,8 @@ StepInfo Wcsph::advance(SimState& st) {
       gather(st.density_prev, keep_, drho_);
       gather(st.velocity_prev, keep_, u_new_);
     }
-    const auto gone = static_cast<std::int64_t>(leaving_.size());
-    info.deleted += gone;
-    st.counters.deleted_open += gone;
   }
-  if (st.step == 0 || st.dt_first == 0) st.dt_first = dt;
-  st.dt = dt;
-  st.time += dt;
-  st.step += 1;
+  detail::finish_step(st, info, leaving_.size(), dt);
   return info;
 }
 
