@@ -118,7 +118,6 @@ void Isph::prepare(SimState& st) {
       // correct the dynamic part, but it feeds an impact's pressure back into the next step's
       // source and blew the SPHERIC dam break up at the back-wall impact (docs/isph.md).
       const Vec3 G = ph.rho0 * detail::hydrostatic_gravity(settings_);
-      grad_p_.assign(n, G);
       p_dir_.assign(n, 0.0);
       const Kind* kind = ps.kind.data();
       if (!settings_.isph.marrone) {
@@ -204,10 +203,10 @@ StepInfo Isph::advance(SimState& st) {
   detail::check_time_step(settings_, st, info, "max |u| = " + std::to_string(info.max_speed) + " m/s");
 
   visc_acc_.assign(n, Vec3::Zero());
-  force_.assign(n, Vec3::Zero());
+  force_.resize(n);  // pressure_gradient() writes every entry
   u_star_.resize(n);
   u_new_.resize(n);
-  p_new_.assign(n, 0.0);
+  p_new_.resize(n);  // scatter_pressure() writes every entry
   wall_slot_.assign(detail::kWallSlots * n, detail::kNoSlot);
   wall_d2_.assign(detail::kWallSlots * n, std::numeric_limits<float>::infinity());
   const Kind* kind = ps.kind.data();
@@ -238,7 +237,8 @@ StepInfo Isph::advance(SimState& st) {
     // Pressure Poisson equation (eq. 23), solved from the last pressure.
     sph::PpeParams pp{rho0, dt, g, settings_.isph.extrapolated_walls};
     sph::PpeConsistency lin;
-    if (settings_.isph.hydrostatic_consistency) lin = {grad_p_, p_dir_};
+    if (settings_.isph.hydrostatic_consistency)
+      lin = {Vec3(rho0 * detail::hydrostatic_gravity(settings_)), p_dir_};
     sph::assemble_ppe(kernel, grid_, ps, pp, u_star_, surface_, parent_, sys_, threads, lin);
     const std::size_t rows = sys_.particle_of.size();
     x_.resize(rows);

@@ -188,7 +188,7 @@ TEST(IsphProjection, HydrostaticConsistencyMakesStillWaterExact) {
   const double margin = kernel.support();
   std::vector<std::uint8_t> known(n, 0);
   std::vector<double> value(n, 0.0);
-  std::vector<Vec3> grad(n, Vec3(0, 0, -kRho0 * g)), u_star(n, Vec3(0, 0, -g * dt));
+  std::vector<Vec3> u_star(n, Vec3(0, 0, -g * dt));
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& x = ps.position[i];
     const bool edge = x.x() < margin || x.x() > H - margin || x.y() < margin ||
@@ -202,7 +202,7 @@ TEST(IsphProjection, HydrostaticConsistencyMakesStillWaterExact) {
   sph::PpeParams pp{kRho0, dt, Vec3(0, 0, -g), false};
   for (const bool consistent : {false, true}) {
     sph::PpeConsistency lin;
-    if (consistent) lin = {grad, value};
+    if (consistent) lin = {Vec3(0, 0, -kRho0 * g), value};
     sph::assemble_ppe(kernel, *lat.grid, ps, pp, u_star, known, parent, sys, 0, lin);
     solver::PpeSolverSettings ss;
     ss.tolerance = 1e-12;

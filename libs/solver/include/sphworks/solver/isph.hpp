@@ -53,7 +53,7 @@ class Isph final : public Scheme {
   int num_bodies_ = 0;
   double wall_bottom_ = 0;  // m, lowest boundary particle along -g (+inf: none)
   std::vector<Vec3> body_force_;
-  std::vector<Vec3> force_, u_star_, u_new_, visc_acc_, shift_, grad_p_, void_, normal_, grad_;
+  std::vector<Vec3> force_, u_star_, u_new_, visc_acc_, shift_, void_, normal_, grad_;
   std::vector<double> div_, p_new_, x_, p_dir_;
   std::vector<std::uint8_t> surface_;
   std::vector<std::int64_t> parent_, index_of_id_;

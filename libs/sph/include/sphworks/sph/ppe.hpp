@@ -23,11 +23,11 @@
 // linear pressure only where the stencil is symmetric: its first moment m_a = Sum_b c_ab r_ab
 // is not zero next to a wall (the wall layer sits dr/2 from the fluid lattice, the fictitious
 // layers dr apart) nor under the free surface, and still water there reads a few per cent off
-// hydrostatic. Given an estimate G_a of the gradient (the solver passes rho0 g), the row's
-// right-hand side gets + m_a . G_a (Taylor: Sum c (p_a - p_b) = m_a . grad p - lap p). And a
+// hydrostatic. Given an estimate G of the gradient (the solver passes rho0 g), the row's
+// right-hand side gets + m_a . G (Taylor: Sum c (p_a - p_b) = m_a . grad p - lap p). And a
 // Dirichlet particle may carry a value instead of 0: the solver puts p = 0 on the free surface
 // itself, half a spacing beyond the surface particle (each particle stands for a cube dr^3
-// around it), i.e. p_s = -(dr/2) G_s . n_s.
+// around it), i.e. p_s = -(dr/2) G . n_s.
 //
 // Assembly by gather (spatial::for_each_neighbour): bit-identical for any thread count. Columns
 // within a row are ascending (a fictitious neighbour merged into its parent's entry).
@@ -41,6 +41,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -100,7 +101,7 @@ inline double fictitious_pressure(const PpeParams& pp, double p_w, const Vec3& x
 
 /// The optional inputs of the linear consistency (see the header comment); empty: off.
 struct PpeConsistency {
-  std::span<const Vec3> gradient;         ///< per particle, an estimate of grad p, Pa/m
+  std::optional<Vec3> gradient;           ///< an estimate of grad p (the solver: rho0 g), Pa/m
   std::span<const double> dirichlet;      ///< per particle, the value of a Dirichlet particle, Pa
 };
 
@@ -115,49 +116,45 @@ void assemble_ppe(const K& kernel, const spatial::CellGrid& grid, const Particle
   const std::size_t n = ps.size();
   if (u_star.size() != n || surface.size() != n || parent.size() != n)
     throw Error("assemble_ppe: u_star, surface and parent need one entry per particle");
-  if ((!lin.gradient.empty() && lin.gradient.size() != n) ||
-      (!lin.dirichlet.empty() && lin.dirichlet.size() != n))
-    throw Error("assemble_ppe: the consistency inputs need one entry per particle");
-  const bool with_gradient = !lin.gradient.empty();
+  if (!lin.dirichlet.empty() && lin.dirichlet.size() != n)
+    throw Error("assemble_ppe: the Dirichlet values need one entry per particle");
+  const bool with_gradient = lin.gradient.has_value();
   const auto dir_value = [&](std::size_t i) { return lin.dirichlet.empty() ? 0.0 : lin.dirichlet[i]; };
   if (!(pp.dt > 0)) throw Error("assemble_ppe: the time step must be positive");
   const Kind* kind = ps.kind.data();
   const double R = kernel.support();
   const double eta2 = eta2_of(kernel.h);
 
-  // Roles: fluid and wet walls are unknowns unless on the free surface; dry walls Dirichlet.
-  sys.role.assign(n, PpeRole::Unknown);
+  // Rows: every fluid and wall particle, in storage order. One pass counts each row's
+  // neighbours (its entry slots) and finds the wet walls (a fluid neighbour).
+  sys.row_of.assign(n, -1);
+  sys.particle_of.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (kind[i] != Kind::Fictitious) {
+      sys.row_of[i] = static_cast<std::int64_t>(sys.particle_of.size());
+      sys.particle_of.push_back(i);
+    }
+  const std::size_t rows = sys.particle_of.size();
+  sys.offset_.assign(n + 1, 0);
   std::vector<std::uint8_t> wet(n, 0);
   spatial::for_each_neighbour(
       grid, std::span<const Vec3>(ps.position), R,
       [&](std::size_t a, std::size_t b, const Vec3&, double) {
+        if (sys.row_of[a] < 0) return;
+        ++sys.offset_[a + 1];
         if (kind[a] == Kind::Wall && kind[b] == Kind::Fluid) wet[a] = 1;
       },
       threads);
-  sys.row_of.assign(n, -1);
-  sys.particle_of.clear();
+  // Roles: fluid and wet walls are unknowns unless on the free surface; dry walls Dirichlet.
+  sys.role.assign(n, PpeRole::Derived);
   sys.unknowns = sys.dirichlet = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (kind[i] == Kind::Fictitious) {
-      sys.role[i] = PpeRole::Derived;
-      continue;
-    }
+  for (const std::size_t i : sys.particle_of) {
     const bool dirichlet = kind[i] == Kind::Fluid ? surface[i] != 0 : !wet[i];
     sys.role[i] = dirichlet ? PpeRole::Dirichlet : PpeRole::Unknown;
     (dirichlet ? sys.dirichlet : sys.unknowns) += 1;
-    sys.row_of[i] = static_cast<std::int64_t>(sys.particle_of.size());
-    sys.particle_of.push_back(i);
   }
-  const std::size_t rows = sys.particle_of.size();
 
   // Entry slots: one per neighbour plus the diagonal, per row.
-  sys.offset_.assign(n + 1, 0);
-  spatial::for_each_neighbour(
-      grid, std::span<const Vec3>(ps.position), R,
-      [&](std::size_t a, std::size_t, const Vec3&, double) {
-        if (sys.row_of[a] >= 0) ++sys.offset_[a + 1];
-      },
-      threads);
   for (std::size_t i = 0; i < n; ++i)
     sys.offset_[i + 1] += sys.offset_[i] + (sys.row_of[i] >= 0 ? 1 : 0);
   sys.entries_.resize(static_cast<std::size_t>(sys.offset_[n]));
@@ -250,7 +247,7 @@ void assemble_ppe(const K& kernel, const spatial::CellGrid& grid, const Particle
       A.value[static_cast<std::size_t>(A.row_ptr[r] + k)] = e[k].second;
     }
     if (sys.role[a] == PpeRole::Unknown)
-      sys.b[r] = with_gradient ? rhs[a] + moment[a].dot(lin.gradient[a]) : rhs[a];
+      sys.b[r] = with_gradient ? rhs[a] + moment[a].dot(*lin.gradient) : rhs[a];
     else
       sys.b[r] = A.value[static_cast<std::size_t>(A.row_ptr[r])] * dir_value(a);  // diagonal only
   }
