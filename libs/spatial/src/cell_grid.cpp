@@ -71,16 +71,104 @@ CellGrid::CellGrid(const Box& box, double min_radius, int reach) : box_(box), re
   slab_layers_.push_back(n2);
   const std::size_t slabs = slab_layers_.size() - 1;
   if (periodic_g(2) && slabs % 2 == 1) slab_layers_.erase(slab_layers_.end() - 2);
+  global_cells_ = cells_world_;
+}
+
+CellGrid CellGrid::window(const std::array<int, 3>& lo, const std::array<int, 3>& hi) const {
+  CellGrid w = *this;
+  for (int k = 0; k < 3; ++k) {
+    const int g = cells_world_[k];
+    const bool whole = lo[k] == 0 && hi[k] == g;
+    // A periodic axis cut by the decomposition: the window runs on past the grid's ends into
+    // the periodic images (cells -n..2n), and is not periodic itself.
+    const bool extend = box_.periodic[k] && !whole;
+    const bool inside = extend ? lo[k] >= -g && lo[k] < hi[k] && hi[k] <= 2 * g && hi[k] - lo[k] <= 2 * g
+                               : lo[k] >= 0 && lo[k] < hi[k] && hi[k] <= g;
+    if (!inside)
+      throw Error(std::string("CellGrid::window: cells [") + std::to_string(lo[k]) + ", " +
+                  std::to_string(hi[k]) + ") on axis " + kAxisName[k] +
+                  " are empty or outside the grid's " + std::to_string(g));
+    if (extended_[k] && !whole)
+      throw Error(std::string("CellGrid::window: a window of a window cut on the periodic axis ") +
+                  kAxisName[k]);
+    if (extend) {
+      w.box_.periodic[k] = false;
+      w.extended_[k] = true;
+    }
+    w.offset_[k] = offset_[k] + lo[k];
+    w.cells_world_[k] = hi[k] - lo[k];
+  }
+  w.global_cells_ = global_cells_;
+  w.any_extended_ = w.extended_[0] || w.extended_[1] || w.extended_[2];
+  for (int gi = 0; gi < 3; ++gi) w.n_[gi] = w.cells_world_[axis_[gi]];
+  w.num_cells_ = static_cast<std::size_t>(w.n_[0]) * w.n_[1] * w.n_[2];
+  // This grid's slab boundaries inside the window, shifted to the window; the first slab keeps
+  // the phase it has here.
+  const int a2 = axis_[2], o2 = lo[a2], e2 = hi[a2];
+  w.slab_layers_.assign(1, 0);
+  int first = 0;
+  for (std::size_t s = 1; s + 1 < slab_layers_.size(); ++s) {
+    const int b = slab_layers_[s];
+    if (b <= o2) first = static_cast<int>(s);
+    else if (b < e2) w.slab_layers_.push_back(b - o2);
+  }
+  w.slab_layers_.push_back(e2 - o2);
+  w.first_slab_phase_ = (first_slab_phase_ + first) % 2;
+  w.cell_.clear();
+  w.cell_start_.clear();
+  w.cursor_.clear();
+  w.order_.clear();
+  w.outside_.clear();
+  return w;
+}
+
+bool CellGrid::global_cell(const Vec3& x, std::array<int, 3>& cell) const {
+  for (int k = 0; k < 3; ++k) {
+    const double lo = box_.lo[k], hi = box_.hi[k];
+    const double v = x[k];
+    if (box_.periodic[k] ? !(v >= lo && v < hi) : !(v >= lo && v <= hi)) return false;
+    cell[k] = std::min(static_cast<int>((v - lo) * inv_edge_[k]), global_cells_[k] - 1);
+  }
+  return true;
 }
 
 CellGrid::Index CellGrid::cell_of(const Vec3& x) const {
+  if (any_extended_) return cell_of_extended(x);
   std::array<int, 3> ic{};
   for (int k = 0; k < 3; ++k) {
     const double lo = box_.lo[k], hi = box_.hi[k];
     const double v = x[k];
     if (box_.periodic[k] ? !(v >= lo && v < hi) : !(v >= lo && v <= hi)) return kOutside;
-    // Rounding may put a point just below hi into cell n: clamp.
-    ic[k] = std::min(static_cast<int>((v - lo) * inv_edge_[k]), cells_world_[k] - 1);
+    // Rounding may put a point just below hi into cell n: clamp. A window: the cell of the
+    // whole grid, less the offset.
+    ic[k] = std::min(static_cast<int>((v - lo) * inv_edge_[k]), global_cells_[k] - 1) - offset_[k];
+    if (ic[k] < 0 || ic[k] >= cells_world_[k]) return kOutside;
+  }
+  return static_cast<Index>(linear(ic[axis_[0]], ic[axis_[1]], ic[axis_[2]]));
+}
+
+CellGrid::Index CellGrid::cell_of_extended(const Vec3& x) const {
+  std::array<int, 3> ic{};
+  for (int k = 0; k < 3; ++k) {
+    const double v = x[k];
+    if (!std::isfinite(v)) return kOutside;
+    if (!extended_[k]) {
+      const double lo = box_.lo[k], hi = box_.hi[k];
+      if (box_.periodic[k] ? !(v >= lo && v < hi) : !(v >= lo && v <= hi)) return kOutside;
+      ic[k] = std::min(static_cast<int>((v - lo) * inv_edge_[k]), global_cells_[k] - 1) - offset_[k];
+    } else {
+      // Unwrapped coordinates of a periodic image: any finite position has a cell (floor);
+      // inside the box the whole grid's cell (with its clamp), so that owners agree.
+      const double lo = box_.lo[k], hi = box_.hi[k];
+      const double t =
+          (v >= lo && v < hi
+               ? std::min(std::floor((v - lo) * inv_edge_[k]), double(global_cells_[k] - 1))
+               : std::floor((v - lo) * inv_edge_[k])) -
+          offset_[k];
+      if (!(t >= 0 && t < cells_world_[k])) return kOutside;
+      ic[k] = static_cast<int>(t);
+    }
+    if (ic[k] < 0 || ic[k] >= cells_world_[k]) return kOutside;
   }
   return static_cast<Index>(linear(ic[axis_[0]], ic[axis_[1]], ic[axis_[2]]));
 }

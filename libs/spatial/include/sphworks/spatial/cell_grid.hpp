@@ -59,6 +59,25 @@ class CellGrid {
   CellGrid(const Box& box, double min_radius, int reach = 1);
   int reach() const { return reach_; }
 
+  /// A window of this grid for one MPI rank (docs/parallel.md): the cells [lo, hi) in this
+  /// grid's cell coordinates per world axis, with the same box, edges, grid axes and slabs. A
+  /// window's cell_of() computes the cell as this grid does and subtracts the window's offset,
+  /// its slabs are this grid's slabs cut to the window and keep their phase, so the pair loops
+  /// visit the pairs of a particle whose whole stencil lies in the window in the same order as
+  /// on this grid: the sums are bit-identical. A window that spans a periodic axis whole stays
+  /// periodic there. One that cuts a periodic axis runs on into the periodic images (cells
+  /// from -n to 2n on that axis, for ghosts at shifted positions) and is not periodic there:
+  /// its particles are found in the cell of their stored position (no wrap), and the sums agree
+  /// with the whole grid's to round-off only. Error when it is empty or outside those ranges.
+  CellGrid window(const std::array<int, 3>& lo, const std::array<int, 3>& hi) const;
+  /// First cell of the window in the grid it was cut from, per world axis (0 for a whole grid).
+  int offset(int k) const { return offset_[k]; }
+  /// Cells per world axis of the grid a window was cut from (cells(k) for a whole grid).
+  int global_cells(int k) const { return global_cells_[k]; }
+  /// The cell of x in the coordinates of the grid the window was cut from (world axes); false
+  /// when x is outside the box or not finite (the same test as cell_of on the whole grid).
+  bool global_cell(const Vec3& x, std::array<int, 3>& cell) const;
+
   const Box& box() const { return box_; }
   /// Period (box length) on world axis k.
   double length(int k) const { return length_[k]; }
@@ -114,6 +133,9 @@ class CellGrid {
   /// when g2 is periodic with an odd slab count the last two slabs are one, so the count is
   /// even (pair_loop.hpp explains why).
   std::span<const int> slab_layers() const { return slab_layers_; }
+  /// Phase (0 even, 1 odd) of the first slab: 0 on a whole grid, the parity of the slab in the
+  /// whole grid on a window.
+  int first_slab_phase() const { return first_slab_phase_; }
 
  private:
   Box box_;
@@ -125,6 +147,12 @@ class CellGrid {
   int reach_ = 1;
   std::size_t num_cells_ = 0;
   std::vector<int> slab_layers_;
+  int first_slab_phase_ = 0;
+  std::array<bool, 3> extended_{false, false, false};  // a cut periodic axis (window only)
+  bool any_extended_ = false;
+  Index cell_of_extended(const Vec3& x) const;
+  std::array<int, 3> offset_{0, 0, 0};
+  std::array<int, 3> global_cells_{};
 
   // Buffers of build(), kept to avoid allocating each step.
   std::vector<Index> cell_;  // cell of each particle in the old storage

@@ -283,7 +283,7 @@ void for_each_pair_parallel(const CellGrid& g, std::span<const Vec3> pos, double
     // Round-robin slabs (static, 1): balances a fluid that fills only part of the box. The
     // result does not depend on the schedule; the implicit barrier separates the phases.
 #pragma omp for schedule(static, 1)
-    for (int k = phase; k < S; k += 2)
+    for (int k = (phase + g.first_slab_phase()) % 2; k < S; k += 2)
       for (int i2 = layers[k]; i2 < layers[k + 1]; ++i2)
         for (int i1 = 0; i1 < g.n(1); ++i1)
           for (int i0 = 0; i0 < g.n(0); ++i0) detail::half_cell(g, cs, x, i0, i1, i2, R2, f);
@@ -318,7 +318,7 @@ void for_each_near(const CellGrid& g, std::span<const Vec3> pos, Vec3 p, double 
   int ig[3];
   for (int gi = 0; gi < 3; ++gi) {
     const int k = g.axis(gi);
-    const double t = (p[k] - g.box().lo[k]) / g.edge(k);
+    const double t = (p[k] - g.box().lo[k]) / g.edge(k) - g.offset(k);
     const int c = t < 0 ? 0 : (t >= g.n(gi) ? g.n(gi) - 1 : static_cast<int>(t));
     ig[gi] = c;
   }
