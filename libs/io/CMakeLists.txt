@@ -18,3 +18,8 @@ target_sources(sphworks_io PRIVATE src/parameters.cpp src/case_parameters.cpp sr
 
 # --- solver outputs: XDMF, CSV series, checkpoints ---
 target_sources(sphworks_io PRIVATE src/xdmf.cpp src/csv_series.cpp src/checkpoint_file.cpp)
+
+# --- collective (MPI-IO) particle files and checkpoints ---
+# The public header includes mpi.h, which in C++ pulls in Open MPI's C++ bindings: MPI_CXX.
+target_sources(sphworks_io PRIVATE src/collective_file.cpp src/mpi_agree.cpp)
+target_link_libraries(sphworks_io PUBLIC MPI::MPI_CXX)

@@ -180,8 +180,8 @@ void Reader::refuse(const std::string& place, const std::string& what,
 
 // --- writing ---
 
-Id create_file(const std::filesystem::path& temp, const std::string& file) {
-  Id f(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+Id create_file(const std::filesystem::path& temp, const std::string& file, hid_t fapl) {
+  Id f(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose);
   if (!f.valid()) fail(file, "cannot create '" + temp.string() + "'");
   return f;
 }
@@ -232,8 +232,8 @@ void write_attr(hid_t obj, const std::string& name, const std::vector<std::strin
   put_attr(obj, name, t.get(), t.get(), space.get(), buf.data(), file);
 }
 
-Id write_dataset(hid_t loc, const std::string& name, Scalar type, int components,
-                 std::size_t rows, const void* data, int compression, const std::string& file) {
+Id create_dataset(hid_t loc, const std::string& name, Scalar type, int components,
+                  std::size_t rows, int compression, const std::string& file) {
   const int rank = components == 1 ? 1 : 2;
   const hsize_t dims[2] = {rows, static_cast<hsize_t>(components)};
   Id space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
@@ -255,10 +255,61 @@ Id write_dataset(hid_t loc, const std::string& name, Scalar type, int components
                    H5P_DEFAULT),
         H5Dclose);
   if (!ds.valid()) fail(file, "dataset '" + name + "'");
+  return ds;
+}
+
+Id write_dataset(hid_t loc, const std::string& name, Scalar type, int components,
+                 std::size_t rows, const void* data, int compression, const std::string& file) {
+  Id ds = create_dataset(loc, name, type, components, rows, compression, file);
   // An empty dataset has nothing to transfer (and the caller's pointer may be null).
   if (rows > 0 && H5Dwrite(ds.get(), native_type(type), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     fail(file, "dataset '" + name + "'");
   return ds;
+}
+
+namespace {
+
+/// The file and memory selections of rows [offset, offset + count) of a dataset whose file
+/// space is `fspace`: a hyperslab, or nothing at all on a process with no rows (a collective
+/// transfer still needs its call).
+struct RowSelection {
+  Id file, memory;
+};
+
+bool select_rows(hid_t ds, int components, std::uint64_t offset, std::uint64_t count,
+                 RowSelection& sel, hsize_t& extent) {
+  sel.file = Id(H5Dget_space(ds), H5Sclose);
+  if (!sel.file.valid()) return false;
+  hsize_t dims[2] = {0, 0};
+  const int rank = H5Sget_simple_extent_dims(sel.file.get(), dims, nullptr);
+  if (rank < 1) return false;
+  extent = dims[0];
+  const hsize_t start[2] = {offset, 0};
+  // A memory space of one row when there are none: H5Sselect_none then empties it.
+  const hsize_t block[2] = {std::max<hsize_t>(count, 1), static_cast<hsize_t>(components)};
+  sel.memory = Id(H5Screate_simple(rank, block, nullptr), H5Sclose);
+  if (!sel.memory.valid()) return false;
+  if (count == 0)
+    return H5Sselect_none(sel.file.get()) >= 0 && H5Sselect_none(sel.memory.get()) >= 0;
+  return H5Sselect_hyperslab(sel.file.get(), H5S_SELECT_SET, start, nullptr, block, nullptr) >= 0;
+}
+
+}  // namespace
+
+void write_rows(hid_t ds, Scalar type, int components, std::uint64_t offset, std::uint64_t count,
+                const void* data, hid_t xfer, const std::string& file) {
+  RowSelection sel;
+  hsize_t extent = 0;
+  if (!select_rows(ds, components, offset, count, sel, extent)) fail(file, "dataset selection");
+  if (extent == 0) return;  // every process sees the same extent: all skip alike
+  if (offset + count > extent)
+    throw Error(file + ": rows " + std::to_string(offset) + ".." + std::to_string(offset + count) +
+                " beyond the dataset's " + std::to_string(extent));
+  // A process with no rows may hold no buffer at all, but HDF5 wants a pointer.
+  static const std::uint64_t none = 0;
+  if (H5Dwrite(ds, native_type(type), sel.memory.get(), sel.file.get(), xfer,
+               data ? data : &none) < 0)
+    fail(file, "dataset rows");
 }
 
 void close_file(Id& file, const std::string& name) {
@@ -267,11 +318,11 @@ void close_file(Id& file, const std::string& name) {
 
 // --- reading ---
 
-Id open_file(const std::filesystem::path& path, const Reader& r) {
+Id open_file(const std::filesystem::path& path, const Reader& r, hid_t fapl) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     r.refuse("", "file not found", "check the path (relative paths are taken from the case file)");
-  Id f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  Id f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl), H5Fclose);
   if (f.valid()) return f;
   const std::string why = last_error();
   if (H5Fis_hdf5(path.c_str()) <= 0)
@@ -433,6 +484,24 @@ void read_dataset(const Dataset& d, Scalar type, void* out, const Reader& r,
                   const std::string& place) {
   if (d.rows == 0) return;
   if (H5Dread(d.id.get(), native_type(type), H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
+    r.refuse(place, "cannot read the data (" + last_error() + ")",
+             "the file is damaged or truncated; regenerate it");
+}
+
+void read_rows(const Dataset& d, Scalar type, int components, std::uint64_t offset,
+               std::uint64_t count, void* out, hid_t xfer, const Reader& r,
+               const std::string& place) {
+  if (d.rows == 0) return;  // every process sees the same extent: all skip alike
+  if (offset + count > d.rows)
+    r.refuse(place, "has " + std::to_string(d.rows) + " rows, rows " + std::to_string(offset) +
+                        ".." + std::to_string(offset + count) + " were asked for",
+             "regenerate the file");
+  RowSelection sel;
+  hsize_t extent = 0;
+  static std::uint64_t none = 0;
+  if (!select_rows(d.id.get(), components, offset, count, sel, extent) ||
+      H5Dread(d.id.get(), native_type(type), sel.memory.get(), sel.file.get(), xfer,
+              out ? out : &none) < 0)
     r.refuse(place, "cannot read the data (" + last_error() + ")",
              "the file is damaged or truncated; regenerate it");
 }

@@ -4,9 +4,10 @@
 // dataset I/O. Every writer failure throws sphworks::Error with HDF5's own innermost message;
 // every reader refusal throws sphworks::InputError naming the file and the place.
 //
-// Files are opened with the default file access property list (the sec2 driver): this is the
-// serial path, it works in a process that never called MPI_Init even though sphworks links the
-// openmpi flavour of HDF5.
+// Files are opened with the default file access property list (the sec2 driver) unless the
+// caller passes another one: the serial path works in a process that never called MPI_Init even
+// though sphworks links the openmpi flavour of HDF5; the collective writers and readers
+// (collective_file.cpp) pass an MPI-IO list and a collective transfer list to the row I/O.
 #include "sphworks/core/particle_set.hpp"
 
 #include <hdf5.h>
@@ -88,7 +89,8 @@ struct Reader {
 };
 
 // --- writing (throw sphworks::Error naming `file`) ---
-Id create_file(const std::filesystem::path& temp, const std::string& file);
+Id create_file(const std::filesystem::path& temp, const std::string& file,
+               hid_t fapl = H5P_DEFAULT);
 Id create_group(hid_t loc, const std::string& name, const std::string& file);
 void write_attr(hid_t obj, const std::string& name, const std::string& value,
                 const std::string& file);
@@ -100,15 +102,24 @@ void write_attr(hid_t obj, const std::string& name, std::uint64_t value,
 void write_attr(hid_t obj, const std::string& name, const Vec3& value, const std::string& file);
 void write_attr(hid_t obj, const std::string& name, const std::vector<std::string>& values,
                 const std::string& file);
-/// Writes a rows×components dataset (rank 1 when components == 1). Chunked, shuffled and
-/// deflated when compression > 0 and rows > 0; contiguous otherwise.
+/// Creates a rows×components dataset (rank 1 when components == 1) without writing it.
+/// Chunked, shuffled and deflated when compression > 0 and rows > 0; contiguous otherwise.
+Id create_dataset(hid_t loc, const std::string& name, Scalar type, int components,
+                  std::size_t rows, int compression, const std::string& file);
+/// Writes rows [offset, offset + count) of dataset `ds` from `data` (count × components values
+/// of `type`) through the transfer list `xfer`. With a collective `xfer` every process of the
+/// file's communicator calls it for the same dataset, count 0 included (it then selects
+/// nothing); a dataset of 0 rows is skipped by all alike.
+void write_rows(hid_t ds, Scalar type, int components, std::uint64_t offset, std::uint64_t count,
+                const void* data, hid_t xfer, const std::string& file);
+/// create_dataset, then the whole dataset written from `data` (serial).
 Id write_dataset(hid_t loc, const std::string& name, Scalar type, int components,
                  std::size_t rows, const void* data, int compression, const std::string& file);
 /// Closes the file and throws if the close (the final flush) fails.
 void close_file(Id& file, const std::string& name);
 
 // --- reading (throw sphworks::InputError through Reader::refuse) ---
-Id open_file(const std::filesystem::path& path, const Reader& r);
+Id open_file(const std::filesystem::path& path, const Reader& r, hid_t fapl = H5P_DEFAULT);
 bool has_attr(hid_t obj, const std::string& name);
 /// Writes a file's identity (attributes "format", "format_version_major/minor"), the
 /// counterpart of check_format.
@@ -147,5 +158,10 @@ Dataset open_dataset(hid_t loc, const std::string& name, Scalar type, int compon
 /// Reads the whole dataset into `out` (rows × components values of `type`).
 void read_dataset(const Dataset& d, Scalar type, void* out, const Reader& r,
                   const std::string& place);
+/// Reads rows [offset, offset + count) of `d` into `out` through the transfer list `xfer`; the
+/// collective rules of write_rows apply. Refuses rows beyond the dataset's extent.
+void read_rows(const Dataset& d, Scalar type, int components, std::uint64_t offset,
+               std::uint64_t count, void* out, hid_t xfer, const Reader& r,
+               const std::string& place);
 
 }  // namespace sphworks::io::h5

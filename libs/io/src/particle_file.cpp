@@ -1,47 +1,24 @@
 // The particle-set HDF5 file; layout in docs/file-format.md. One dataset per field of the
-// ParticleSet registry at the root, file-level metadata as root attributes.
+// ParticleSet registry at the root, file-level metadata as root attributes. The layout pieces
+// (particle_layout.hpp) are shared with the collective writer and reader (collective_file.cpp).
 #include "sphworks/io/particle_file.hpp"
 
 #include "hdf5_util.hpp"
+#include "particle_layout.hpp"
 #include "sphworks/core/error.hpp"
 #include "sphworks/io/atomic_file.hpp"
 
 #include <algorithm>
 #include <string>
 #include <string_view>
-#include <type_traits>
 
 namespace sphworks::io {
 
 namespace {
 
-constexpr const char* kFormat = "sphworks-particles";
-
 // Vec3 fields go to HDF5 and VTK as N×3 doubles: that needs Eigen's unpadded layout.
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 static_assert(sizeof(Kind) == 1, "Kind is stored as uint8");
-
-/// The FieldType and component count that the C++ element type T of a field implies; the
-/// registry must agree with the storage or the raw buffer handed to HDF5 would be misread.
-template <class T>
-constexpr FieldType storage_type() {
-  if constexpr (std::is_same_v<T, std::uint64_t>) return FieldType::UInt64;
-  else if constexpr (std::is_same_v<T, std::int64_t>) return FieldType::Int64;
-  else if constexpr (std::is_same_v<T, std::int32_t>) return FieldType::Int32;
-  else if constexpr (std::is_same_v<T, std::uint8_t> || std::is_same_v<T, Kind>) return FieldType::UInt8;
-  else {
-    static_assert(std::is_same_v<T, double> || std::is_same_v<T, Vec3>, "unsupported field type");
-    return FieldType::Float64;
-  }
-}
-
-template <class T>
-void check_registry(const FieldInfo& info) {
-  constexpr int comps = std::is_same_v<T, Vec3> ? 3 : 1;
-  if (info.type != storage_type<T>() || info.components != comps)
-    throw Error("particle file: field '" + std::string(info.name) +
-                "' is declared with a type that differs from its storage");
-}
 
 /// "sph-wall 0.1.0 (abc)" -> "sph-wall": the program to rerun when a file is incomplete.
 std::string producer(const std::string& creator) {
@@ -76,10 +53,10 @@ std::vector<std::string> resolve_particle_fields(const std::vector<std::string>&
   return out;
 }
 
-void write_particle_file(const std::filesystem::path& path, const ParticleSet& p,
-                         const ParticleMetadata& meta, int compression,
-                         const std::optional<std::vector<std::string>>& fields) {
-  const std::string name = path.string();
+namespace layout {
+
+std::vector<std::string> writer_fields(const std::string& name, int compression,
+                                       const std::optional<std::vector<std::string>>& fields) {
   if (compression < 0 || compression > 9)
     throw Error(name + ": HDF5 compression level " + std::to_string(compression) +
                 " out of range 0..9");
@@ -93,9 +70,38 @@ void write_particle_file(const std::filesystem::path& path, const ParticleSet& p
   } else {
     for (const FieldInfo& f : ParticleSet::fields()) selected.emplace_back(f.name);
   }
-  const auto is_selected = [&](std::string_view field) {
-    return std::find(selected.begin(), selected.end(), field) != selected.end();
-  };
+  return selected;
+}
+
+void write_particle_root(hid_t root, const ParticleMetadata& meta, std::uint64_t count,
+                         const std::vector<std::string>& selected, const std::string& name) {
+  h5::write_format(root, kParticleFormat, kParticleFormatMajor, kParticleFormatMinor, name);
+  h5::write_attr(root, "dr", meta.dr, name);
+  h5::write_attr(root, "time", meta.time, name);
+  h5::write_attr(root, "step", meta.step, name);
+  h5::write_attr(root, "case_name", meta.case_name, name);
+  h5::write_attr(root, "creator", meta.creator, name);
+  h5::write_attr(root, "local_origin", meta.local_origin, name);
+  h5::write_attr(root, "crs", meta.crs, name);
+  h5::write_attr(root, "next_id", meta.next_id, name);
+  h5::write_attr(root, "count", count, name);
+  // Format 1.1: the datasets this file holds. A reader fills the others with neutral values
+  // instead of refusing the file.
+  h5::write_attr(root, "fields", selected, name);
+}
+
+void write_field_attrs(hid_t ds, const FieldInfo& info, const std::string& name) {
+  h5::write_attr(ds, "unit", std::string(info.unit), name);
+  h5::write_attr(ds, "meaning", std::string(info.meaning), name);
+}
+
+}  // namespace layout
+
+void write_particle_file(const std::filesystem::path& path, const ParticleSet& p,
+                         const ParticleMetadata& meta, int compression,
+                         const std::optional<std::vector<std::string>>& fields) {
+  const std::string name = path.string();
+  const std::vector<std::string> selected = layout::writer_fields(name, compression, fields);
   // Before anything touches the disk: a torn set would write a file that no reader accepts.
   p.check_consistent();
   const std::size_t n = p.owned();
@@ -105,40 +111,22 @@ void write_particle_file(const std::filesystem::path& path, const ParticleSet& p
     h5::ErrorSilence quiet;
     h5::Id file = h5::create_file(out.temp_path(), name);
     const hid_t root = file.get();
-    h5::write_format(root, kFormat, kParticleFormatMajor, kParticleFormatMinor, name);
-    h5::write_attr(root, "dr", meta.dr, name);
-    h5::write_attr(root, "time", meta.time, name);
-    h5::write_attr(root, "step", meta.step, name);
-    h5::write_attr(root, "case_name", meta.case_name, name);
-    h5::write_attr(root, "creator", meta.creator, name);
-    h5::write_attr(root, "local_origin", meta.local_origin, name);
-    h5::write_attr(root, "crs", meta.crs, name);
-    h5::write_attr(root, "next_id", meta.next_id, name);
-    h5::write_attr(root, "count", static_cast<std::uint64_t>(n), name);
-    // Format 1.1: the datasets this file holds. A reader fills the others with neutral values
-    // instead of refusing the file.
-    h5::write_attr(root, "fields", selected, name);
-
-    p.for_each_field([&](const FieldInfo& info, const auto& v) {
-      using T = typename std::decay_t<decltype(v)>::value_type;
-      check_registry<T>(info);
-      if (!is_selected(info.name)) return;
+    layout::write_particle_root(root, meta, static_cast<std::uint64_t>(n), selected, name);
+    layout::for_each_selected_field(p, selected, [&](const FieldInfo& info, const void* data) {
       // Only the owned particles [0, n) are written: ghosts belong to another rank.
       h5::Id ds = h5::write_dataset(root, std::string(info.name), h5::scalar_of(info.type),
-                                    info.components, n, v.data(), compression, name);
-      h5::write_attr(ds.get(), "unit", std::string(info.unit), name);
-      h5::write_attr(ds.get(), "meaning", std::string(info.meaning), name);
+                                    info.components, n, data, compression, name);
+      layout::write_field_attrs(ds.get(), info, name);
     });
     h5::close_file(file, name);
   }
   out.commit();
 }
 
-namespace {
+namespace layout {
 
-/// The file-level attributes; `count` receives the attribute of that name.
-ParticleMetadata read_metadata(hid_t root, const h5::Reader& r, std::uint64_t& count) {
-  h5::check_format(root, r, kFormat, kParticleFormatMajor, "particle file",
+ParticleMetadata read_particle_root(hid_t root, const h5::Reader& r, std::uint64_t& count) {
+  h5::check_format(root, r, kParticleFormat, kParticleFormatMajor, "particle file",
                    "sph-mesh2particles, sph-wall or sph-solve");
   ParticleMetadata m;
   m.dr = h5::read_double_attr(root, "dr", r, "");
@@ -153,31 +141,12 @@ ParticleMetadata read_metadata(hid_t root, const h5::Reader& r, std::uint64_t& c
   return m;
 }
 
-}  // namespace
+OpenedParticles open_particles(hid_t root, const h5::Reader& r) {
+  OpenedParticles out;
+  out.meta = read_particle_root(root, r, out.count);
+  const std::uint64_t count = out.count;
 
-ParticleMetadata read_particle_metadata(const std::filesystem::path& path,
-                                        std::uint64_t* count) {
-  const h5::Reader r{path.string()};
-  h5::ErrorSilence quiet;
-  h5::Id file = h5::open_file(path, r);
-  std::uint64_t n = 0;
-  ParticleMetadata m = read_metadata(file.get(), r, n);
-  if (count) *count = n;
-  return m;
-}
-
-ParticleFile read_particle_file(const std::filesystem::path& path) {
-  const h5::Reader r{path.string()};
-  h5::ErrorSilence quiet;
-  h5::Id file = h5::open_file(path, r);
-  const hid_t root = file.get();
-
-  ParticleFile out;
-  std::uint64_t count = 0;
-  out.meta = read_metadata(root, r, count);
-  const ParticleMetadata& m = out.meta;
-
-  const std::string fix_missing = "regenerate the file with " + producer(m.creator);
+  const std::string fix_missing = "regenerate the file with " + producer(out.meta.creator);
   // Format 1.1 lists the datasets written; a field it leaves out was omitted on purpose
   // (field selection). A 1.0 file has no list: every field is required.
   const bool has_list = h5::has_attr(root, "fields");
@@ -189,10 +158,9 @@ ParticleFile read_particle_file(const std::filesystem::path& path) {
     return has_list && std::find(listed.begin(), listed.end(), field) == listed.end();
   };
 
-  // Open and check every dataset before allocating: a refusal costs no memory.
   const auto fields = ParticleSet::fields();
-  std::vector<h5::Dataset> sets(fields.size());
-  std::vector<bool> present(fields.size(), false);
+  out.sets.resize(fields.size());
+  out.present.assign(fields.size(), false);
   const h5::Dataset* first = nullptr;
   std::string first_name;
   for (std::size_t k = 0; k < fields.size(); ++k) {
@@ -216,21 +184,43 @@ ParticleFile read_particle_file(const std::filesystem::path& path) {
                           "' has " + std::to_string(first->rows),
                "all datasets must have one entry per particle; regenerate the file");
     }
-    sets[k] = std::move(d);
-    present[k] = true;
-    if (!first) first = &sets[k];
+    out.sets[k] = std::move(d);
+    out.present[k] = true;
+    if (!first) first = &out.sets[k];
   }
+  return out;
+}
+
+}  // namespace layout
+
+ParticleMetadata read_particle_metadata(const std::filesystem::path& path,
+                                        std::uint64_t* count) {
+  const h5::Reader r{path.string()};
+  h5::ErrorSilence quiet;
+  h5::Id file = h5::open_file(path, r);
+  std::uint64_t n = 0;
+  ParticleMetadata m = layout::read_particle_root(file.get(), r, n);
+  if (count) *count = n;
+  return m;
+}
+
+ParticleFile read_particle_file(const std::filesystem::path& path) {
+  const h5::Reader r{path.string()};
+  h5::ErrorSilence quiet;
+  h5::Id file = h5::open_file(path, r);
+
+  // Open and check every dataset before allocating: a refusal costs no memory.
+  layout::OpenedParticles opened = layout::open_particles(file.get(), r);
+  ParticleFile out;
+  out.meta = std::move(opened.meta);
+  out.absent_fields = std::move(opened.absent_fields);
 
   // Absent fields keep the neutral values that resize gives.
-  out.particles.resize(static_cast<std::size_t>(count));
-  std::size_t k = 0;
-  out.particles.for_each_field([&](const FieldInfo& info, auto& v) {
-    using T = typename std::decay_t<decltype(v)>::value_type;
-    check_registry<T>(info);
-    if (present[k])
-      h5::read_dataset(sets[k], h5::scalar_of(info.type), v.data(), r,
+  out.particles.resize(static_cast<std::size_t>(opened.count));
+  layout::for_each_field_indexed(out.particles, [&](std::size_t k, const FieldInfo& info, auto& v) {
+    if (opened.present[k])
+      h5::read_dataset(opened.sets[k], h5::scalar_of(info.type), v.data(), r,
                        "dataset '" + std::string(info.name) + "'");
-    ++k;
   });
   return out;
 }

@@ -19,6 +19,21 @@ class InputError : public Error {
   using Error::Error;
 };
 
+/// Marks an error thrown alike on every MPI rank (they agreed on it, docs/parallel.md): the
+/// executable prints it once, on rank 0, and every rank exits with its code. An error without
+/// the mark may have been thrown on one rank only, which then aborts all ranks.
+class CollectiveFailure {
+ public:
+  virtual ~CollectiveFailure() = default;
+};
+
+/// `Base` (Error, InputError, ...) with the CollectiveFailure mark.
+template <class Base>
+class Collective : public Base, public CollectiveFailure {
+ public:
+  using Base::Base;
+};
+
 /// Builds the one-line message "FILE[:PLACE]: WHAT[; FIX]" used by every InputError.
 std::string input_message(const std::string& file, const std::string& place,
                           const std::string& what, const std::string& fix = {});
