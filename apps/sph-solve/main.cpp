@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -59,7 +60,11 @@ int run(int argc, char** argv) {
     throw InputError("sph-solve: no case file given; usage: sph-solve CASE.toml (see --help)");
   if (restart && overwrite)
     throw InputError("sph-solve: --restart continues a run and --overwrite replaces it: give one");
-  Log log(std::cerr, common.quiet ? LogLevel::Warn : LogLevel::Info);
+  // Across MPI ranks only rank 0 talks (the others' errors reach main's catch).
+  int rank = 0, mpi_ready = 0;
+  MPI_Initialized(&mpi_ready);
+  if (mpi_ready) MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  Log log(std::cerr, rank != 0 ? LogLevel::Error : common.quiet ? LogLevel::Warn : LogLevel::Info);
   const auto config = io::CaseConfig::load(case_file, variant, sets);
   // ISPH's pressure solve (hypre) runs on an MPI communicator: one rank without mpiexec.
   std::optional<solver::MpiSession> mpi;
@@ -84,8 +89,43 @@ int run(int argc, char** argv) {
   return kExitOk;
 }
 
+// Started by an MPI launcher (mpiexec sets OMPI_COMM_WORLD_SIZE, srun and other PMIx/PMI
+// launchers PMIX_RANK or PMI_RANK): MPI from the start, so that every rank joins the run.
+// Without one, sph-solve starts MPI only for ISPH (a singleton).
+bool under_mpi_launcher() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"})
+    if (std::getenv(v) != nullptr) return true;
+  return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  return run_guarded([&] { return run(argc, argv); });
+  std::optional<solver::MpiSession> mpi;
+  if (under_mpi_launcher()) {
+    try {
+      mpi.emplace(&argc, &argv);
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return kExitRuntime;
+    }
+  }
+  if (!mpi || mpi->size() == 1) return run_guarded([&] { return run(argc, argv); });
+  // Several ranks: an error all ranks agreed on is printed once, by rank 0, and every rank
+  // exits with its code; an error on some ranks only stops the whole job (MPI_Abort), with
+  // the message of the rank that had it, instead of leaving the others waiting.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    const int code = dynamic_cast<const InputError*>(&e) ? kExitInput : kExitRuntime;
+    if (dynamic_cast<const CollectiveFailure*>(&e)) {
+      if (mpi->rank() == 0) std::cerr << "error: " << e.what() << "\n";
+      return code;
+    }
+    std::cerr << "error: " << e.what() << " [rank " << mpi->rank() << " of " << mpi->size()
+              << "; stopping all ranks]\n";
+    std::cerr.flush();
+    MPI_Abort(MPI_COMM_WORLD, code);
+    return code;
+  }
 }

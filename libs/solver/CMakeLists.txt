@@ -4,7 +4,7 @@ add_library(sphworks_solver)
 add_library(sphworks::solver ALIAS sphworks_solver)
 target_include_directories(sphworks_solver PUBLIC include)
 target_link_libraries(sphworks_solver
-  PUBLIC sphworks::sph sphworks::spatial sphworks::io sphworks::core MPI::MPI_CXX
+  PUBLIC sphworks::sph sphworks::spatial sphworks::parallel sphworks::io sphworks::core MPI::MPI_CXX
   PRIVATE sphworks::options OpenMP::OpenMP_CXX sphworks_hypre)
 
 # --- probes (height, pressure, velocity) and forces per body ---
@@ -16,3 +16,6 @@ target_sources(sphworks_solver PRIVATE src/settings.cpp src/scheme.cpp src/wcsph
 # --- ISPH: the projection scheme, its pressure Poisson solve through hypre (BiCGSTAB with
 # BoomerAMG or Jacobi), the MPI session it needs ---
 target_sources(sphworks_solver PRIVATE src/isph.cpp src/ppe_solver.cpp src/mpi_session.cpp)
+
+# --- across MPI ranks: the schemes' side of the decomposition (exchange, balance, agreement) ---
+target_sources(sphworks_solver PRIVATE src/distribution.cpp)

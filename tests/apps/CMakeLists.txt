@@ -29,3 +29,9 @@ add_dependencies(test_app_post_maps sph-post)
 sphworks_test(test_app_post_plot SOURCES test_post_plot.cpp LIBS sphworks::io VTK::IOImage
               LABELS apps TIMEOUT 300)
 add_dependencies(test_app_post_plot sph-post)
+
+# sph-solve under mpiexec: errors across ranks, open faces, refusals (issue 5).
+sphworks_test(test_app_solve_mpi SOURCES test_solve_mpi.cpp LIBS sphworks::io sphworks_hdf5
+              LABELS apps TIMEOUT 600)
+target_compile_definitions(test_app_solve_mpi PRIVATE SPHWORKS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+add_dependencies(test_app_solve_mpi sph-solve)

@@ -36,3 +36,10 @@ add_executable(bench_free_surface bench_free_surface.cpp)
 target_link_libraries(bench_free_surface PRIVATE sphworks::post sphworks::io sphworks::options)
 add_test(NAME bench_free_surface COMMAND bench_free_surface)
 set_tests_properties(bench_free_surface PROPERTIES LABELS bench TIMEOUT 1800)
+
+# sph-solve across MPI ranks at the paper's spacing: strong scaling 1 -> 2 ranks, 2 ranks x 1
+# thread against 1 rank x 2 threads, the halo's bytes and waits on 2-4 ranks (issue 5).
+add_test(NAME bench_mpi_scaling
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_mpi_scaling.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_mpi_scaling PROPERTIES LABELS bench TIMEOUT 7200)

@@ -37,6 +37,7 @@ sphworks_test(test_geometry_walls_curved SOURCES geometry/test_wall_curved.cpp
 
 # --- spatial: cell list, pair iteration ---
 sphworks_test(test_spatial SOURCES spatial/test_cell_grid.cpp spatial/test_pair_loop.cpp
+          spatial/test_cell_grid_window.cpp
   LIBS sphworks::spatial)
 
 # --- sph: WCSPH terms ---
@@ -63,6 +64,18 @@ sphworks_test(test_io_solver_files
   SOURCES io/test_xdmf.cpp io/test_csv_series.cpp io/test_checkpoint_file.cpp
   LIBS sphworks::io sphworks_hdf5 ${VTK_LIBRARIES})
 
+# --- io: collective (MPI-IO) particle files and checkpoints, on 1, 2 and 3 ranks ---
+sphworks_test(test_io_collective
+  SOURCES io/test_collective_file.cpp io/test_collective_checkpoint.cpp
+  LIBS sphworks::io sphworks_hdf5 MPI::MPI_CXX)
+foreach(n 2 3)
+  add_test(NAME test_io_collective_${n}_ranks
+    COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${n}
+            $<TARGET_FILE:test_io_collective>)
+  set_tests_properties(test_io_collective_${n}_ranks PROPERTIES LABELS unit TIMEOUT 300
+    ENVIRONMENT OMP_NUM_THREADS=1)
+endforeach()
+
 # --- sph: optional operators (Shepard, free surface, shifting, kernel correction, Adami walls) ---
 sphworks_test(test_sph_operators
   SOURCES sph/test_shepard.cpp sph/test_free_surface.cpp sph/test_shifting.cpp
@@ -81,4 +94,14 @@ add_test(NAME test_solver_ppe_2_ranks
   COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
           $<TARGET_FILE:test_solver_ppe>)
 set_tests_properties(test_solver_ppe_2_ranks PROPERTIES LABELS unit TIMEOUT 300
+  ENVIRONMENT OMP_NUM_THREADS=1)
+
+# --- parallel: domain decomposition (recursive coordinate bisection of the cell grid) ---
+sphworks_test(test_parallel_decomposition SOURCES parallel/test_decomposition.cpp
+  LIBS sphworks::parallel MPI::MPI_CXX)
+# The same file on 3 ranks: items spread over the ranks give the serial result.
+add_test(NAME test_parallel_decomposition_3_ranks
+  COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 3
+          $<TARGET_FILE:test_parallel_decomposition>)
+set_tests_properties(test_parallel_decomposition_3_ranks PROPERTIES LABELS unit TIMEOUT 300
   ENVIRONMENT OMP_NUM_THREADS=1)

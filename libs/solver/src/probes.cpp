@@ -110,24 +110,40 @@ void check_scan(double dr, double z_min, double z_max) {
                 std::to_string(z_max) + "] needs finite z_min <= z_max");
 }
 
-template <class K>
-double height_at(const ParticleSet& ps, const spatial::CellGrid& grid, const K& kernel,
-                 double dr, double x, double y, double z_min, double z_max) {
+// The scan points of a height probe: z_k, k = 0..n.
+struct Scan {
+  long n;
+  double dz, z_min, z_max;
+  double z(long k) const { return k == n ? z_max : z_min + static_cast<double>(k) * dz; }
+};
+
+Scan scan_of(double dr, double z_min, double z_max) {
   const double span = z_max - z_min;
   const double steps = std::ceil(span / (dr / kHeightStepsPerDr));
   const long n = steps < 1 ? 1 : static_cast<long>(steps);
-  const double dz = span / static_cast<double>(n);
-  auto z_of = [&](long k) { return k == n ? z_max : z_min + static_cast<double>(k) * dz; };
-  double above = phi_f_at(ps, grid, kernel, Vec3(x, y, z_max));  // phi_f(z_{k+1})
-  if (above >= kSurfaceFraction) return z_max;
-  for (long k = n - 1; k >= 0; --k) {
-    const double zk = z_of(k);
-    const double cur = phi_f_at(ps, grid, kernel, Vec3(x, y, zk));
+  return {n, span / static_cast<double>(n), z_min, z_max};
+}
+
+// The reading from phi_f at the scan points (phi(k) for k = n down to 0, evaluated lazily).
+template <class Phi>
+double height_from(const Scan& s, Phi&& phi) {
+  double above = phi(s.n);  // phi_f(z_{k+1})
+  if (above >= kSurfaceFraction) return s.z_max;
+  for (long k = s.n - 1; k >= 0; --k) {
+    const double zk = s.z(k);
+    const double cur = phi(k);
     if (cur >= kSurfaceFraction)
-      return zk + (z_of(k + 1) - zk) * (cur - kSurfaceFraction) / (cur - above);
+      return zk + (s.z(k + 1) - zk) * (cur - kSurfaceFraction) / (cur - above);
     above = cur;
   }
-  return z_min;
+  return s.z_min;
+}
+
+template <class K>
+double height_at(const ParticleSet& ps, const spatial::CellGrid& grid, const K& kernel,
+                 double dr, double x, double y, double z_min, double z_max) {
+  const Scan s = scan_of(dr, z_min, z_max);
+  return height_from(s, [&](long k) { return phi_f_at(ps, grid, kernel, Vec3(x, y, s.z(k))); });
 }
 
 }  // namespace
@@ -215,6 +231,63 @@ std::vector<double> ProbeSampler::sample(const ParticleSet& ps,
       }
     }
   });
+  return out;
+}
+
+std::vector<double> ProbeSampler::partial(const ParticleSet& ps, const spatial::CellGrid& grid,
+                                          const std::function<bool(const Vec3&)>& owns) const {
+  std::vector<double> out;
+  sph::with_kernel(kernel_, h_, [&](const auto& k) {
+    for (const ProbeSpec& p : probes_) {
+      switch (p.type) {
+        case ProbeType::Height: {
+          const Scan s = scan_of(dr_, p.position.z(), p.z_max);
+          for (long j = 0; j <= s.n; ++j) {
+            const Vec3 x(p.position.x(), p.position.y(), s.z(j));
+            out.push_back(owns(x) ? phi_f_at(ps, grid, k, x) : 0.0);
+          }
+          break;
+        }
+        case ProbeType::Pressure: {
+          const Vec3 s = p.offset != 0 ? Vec3(p.position + p.offset * p.normal) : p.position;
+          out.push_back(owns(s) ? fluid_at(ps, grid, k, s).pressure : 0.0);
+          break;
+        }
+        case ProbeType::Velocity: {
+          const Vec3 u = owns(p.position) ? fluid_at(ps, grid, k, p.position).velocity
+                                          : Vec3(Vec3::Zero());
+          out.insert(out.end(), {u.x(), u.y(), u.z()});
+          break;
+        }
+      }
+    }
+  });
+  return out;
+}
+
+std::vector<double> ProbeSampler::finish(const std::vector<double>& summed) const {
+  std::vector<double> out;
+  std::size_t at = 0;
+  auto next = [&]() {
+    if (at >= summed.size()) throw Error("ProbeSampler::finish: fewer values than partial() gives");
+    return summed[at++];
+  };
+  for (const ProbeSpec& p : probes_) {
+    switch (p.type) {
+      case ProbeType::Height: {
+        const Scan s = scan_of(dr_, p.position.z(), p.z_max);
+        const std::size_t base = at;
+        at += static_cast<std::size_t>(s.n) + 1;
+        if (at > summed.size()) throw Error("ProbeSampler::finish: fewer values than partial() gives");
+        out.push_back(height_from(s, [&](long j) { return summed[base + static_cast<std::size_t>(j)]; }));
+        break;
+      }
+      case ProbeType::Pressure: out.push_back(next()); break;
+      case ProbeType::Velocity:
+        for (int c = 0; c < 3; ++c) out.push_back(next());
+        break;
+    }
+  }
   return out;
 }
 

@@ -6,11 +6,13 @@
 #include "sphworks/core/version.hpp"
 #include "sphworks/io/case_file.hpp"
 #include "sphworks/io/checkpoint_file.hpp"
+#include "sphworks/io/collective_file.hpp"
 #include "sphworks/io/csv_series.hpp"
 #include "sphworks/io/particle_file.hpp"
 #include "sphworks/io/surface_file.hpp"
 #include "sphworks/io/xdmf.hpp"
 #include "sphworks/solver/body_forces.hpp"
+#include "sphworks/solver/distribution.hpp"
 #include "sphworks/solver/probes.hpp"
 #include "sphworks/solver/scheme.hpp"
 
@@ -24,6 +26,8 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+
+#include <mpi.h>
 
 namespace sphworks::solver {
 
@@ -54,7 +58,8 @@ struct LoopState {
   std::vector<io::XdmfSnapshot> snapshots;
 };
 
-io::CheckpointState to_checkpoint(const SimState& st, const LoopState& ls, const Settings& s) {
+io::CheckpointState to_checkpoint(const SimState& st, const LoopState& ls, const Settings& s,
+                                  bool with_verlet = true) {
   io::CheckpointState c;
   c.reals["time"] = st.time;
   c.reals["dt"] = st.dt;
@@ -79,7 +84,7 @@ io::CheckpointState to_checkpoint(const SimState& st, const LoopState& ls, const
   c.arrays["snapshot_times"] = times;
   c.arrays["snapshot_counts"] = counts;
   // Verlet's t_{n-1} state, in the particles' storage order (absent: the next step is Euler).
-  if (!st.density_prev.empty()) {
+  if (with_verlet && !st.density_prev.empty()) {
     c.arrays["verlet_density"] = st.density_prev;
     std::vector<double> u(3 * st.velocity_prev.size());
     for (std::size_t i = 0; i < st.velocity_prev.size(); ++i)
@@ -98,13 +103,36 @@ auto need(const Map& m, const std::string& key, const fs::path& file) {
   return it->second;
 }
 
+// The checkpoint's Verlet arrays, per particle (written in the particles' row order).
+const std::map<std::string, int> kVerletArrays{{"verlet_density", 1}, {"verlet_velocity", 3}};
+
 void write_checkpoint_now(const fs::path& path, const SimState& st, const LoopState& ls,
-                          const Settings& s) {
+                          const Settings& s, const Distribution* dist) {
   io::ParticleMetadata meta = st.meta;
   meta.time = st.time;
   meta.step = st.step;
   meta.creator = "sph-solve " + std::string(version());
-  io::write_checkpoint(path, st.particles, meta, to_checkpoint(st, ls, s));
+  if (!dist) {
+    io::write_checkpoint(path, st.particles, meta, to_checkpoint(st, ls, s));
+    return;
+  }
+  // Across ranks: the owned rows of every rank, with their Verlet state, in one file.
+  const std::vector<std::size_t> rows = dist->owned_rows(st.particles.size());
+  ParticleSet owned = st.particles;
+  owned.permute(rows);
+  std::map<std::string, std::vector<double>> arrays;
+  const bool verlet = !st.density_prev.empty();
+  if (verlet) {
+    auto& d = arrays["verlet_density"];
+    auto& u = arrays["verlet_velocity"];
+    for (std::size_t i : rows) {
+      d.push_back(st.density_prev[i]);
+      for (int k = 0; k < 3; ++k) u.push_back(st.velocity_prev[i][k]);
+    }
+  }
+  io::write_checkpoint_collective(dist->comm(), path, owned, meta,
+                                  to_checkpoint(st, ls, s, false), arrays,
+                                  verlet ? kVerletArrays : std::map<std::string, int>{});
 }
 
 // A fresh run in a folder that holds an earlier one (refused before, unless --overwrite):
@@ -124,8 +152,20 @@ void prepare_output_dir(const fs::path& out) {
 
 }  // namespace
 
-RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log) {
+RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& main_log) {
   const double memory_at_start = memory_bytes("VmRSS:");
+  // Across MPI ranks (mpiexec -n N, N > 1): every rank runs this; rank 0 logs and writes the
+  // CSV series and the XDMF index, the particle files are written collectively.
+  int mpi_ready = 0, rank = 0, ranks = 1;
+  MPI_Initialized(&mpi_ready);
+  if (mpi_ready) {
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  }
+  const bool par = ranks > 1;
+  std::ostream silent(nullptr);
+  Log quiet_log(silent, LogLevel::Error);
+  Log& log = rank == 0 ? main_log : quiet_log;
   const fs::path dir = opt.run_dir, out = dir / "out";
   const fs::path ckpt_path = out / "checkpoint.h5";
   const fs::path fluid_path = dir / "fluid.h5", walls_path = dir / "walls.h5",
@@ -135,6 +175,7 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
     throw InputError(input_message(out.string(), "", "already holds the output of a run",
                                    "continue it with --restart, replace it with --overwrite, "
                                    "or give another --run-dir"));
+  if (par) MPI_Barrier(MPI_COMM_WORLD);  // every rank looked before rank 0 writes anything
   SimState st;
   LoopState ls;
   std::optional<io::CheckpointFile> ckpt;
@@ -142,7 +183,13 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
     if (!fs::exists(ckpt_path))
       throw InputError(input_message(ckpt_path.string(), "", "no checkpoint to restart from",
                                      "run without --restart first"));
-    ckpt = io::read_checkpoint(ckpt_path);
+    std::map<std::string, std::vector<double>> verlet;
+    if (par) {
+      ckpt = io::read_checkpoint_slice(MPI_COMM_WORLD, ckpt_path, kVerletArrays, &verlet);
+      for (auto& [name, v] : verlet) ckpt->state.arrays[name] = std::move(v);
+    } else {
+      ckpt = io::read_checkpoint(ckpt_path);
+    }
     st.particles = std::move(ckpt->particles.particles);
     st.meta = ckpt->particles.meta;
   } else {
@@ -150,11 +197,16 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
       throw InputError(input_message(fluid_path.string(), "", "not found",
                                      "run sph-mesh2particles and sph-wall on the case first (same "
                                      "--variant and --set), or give --run-dir"));
-    auto fluid = io::read_particle_file(fluid_path);
+    // Across ranks each rank reads an even slice of each file; the first step moves every
+    // particle to its owner.
+    const auto read = [&](const fs::path& p) {
+      return par ? io::read_particle_file_slice(MPI_COMM_WORLD, p) : io::read_particle_file(p);
+    };
+    auto fluid = read(fluid_path);
     st.particles = std::move(fluid.particles);
     st.meta = fluid.meta;
     if (fs::exists(walls_path)) {
-      auto walls = io::read_particle_file(walls_path);
+      auto walls = read(walls_path);
       st.particles.append(walls.particles);
       st.meta.next_id = std::max(st.meta.next_id, walls.meta.next_id);
     } else {
@@ -177,11 +229,16 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
       }
     }
   }
-  if (!bb_min.allFinite())
+  if (!bb_min.allFinite()) {
     for (const Vec3& x : st.particles.position) {
       bb_min = bb_min.cwiseMin(x);
       bb_max = bb_max.cwiseMax(x);
     }
+    if (par) {
+      MPI_Allreduce(MPI_IN_PLACE, bb_min.data(), 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+      MPI_Allreduce(MPI_IN_PLACE, bb_max.data(), 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    }
+  }
 
   const Settings s = resolve_settings(cfg, bb_min, bb_max);
   if (st.meta.dr > 0 && std::abs(st.meta.dr - s.dr) > 1e-12 * s.dr)
@@ -190,7 +247,24 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
                                        fluid_path.string() + " was made with " +
                                        std::to_string(st.meta.dr) + " m",
                                    "re-run sph-mesh2particles and sph-wall with this case"));
-  const std::unique_ptr<Scheme> scheme_ptr = make_scheme(s, st);
+  std::optional<Distribution> dist_storage;
+  if (par) {
+    if (s.scheme == SchemeName::Isph)  // the same settings on every rank: all throw alike
+      throw Collective<InputError>("sph-solve: solver.scheme = \"isph\" runs on one MPI rank "
+                                   "so far (docs/isph.md); run it without mpiexec, or with -n 1");
+    dist_storage.emplace(MPI_COMM_WORLD, s, st);
+    dist_storage->set_log(&log);
+  }
+  Distribution* const dist = dist_storage ? &*dist_storage : nullptr;
+  // Particle counts over every rank's owned particles (between steps a rank holds no ghost).
+  const auto count_all = [&](bool fluid_only) {
+    std::int64_t c = 0;
+    for (std::size_t i = 0; i < st.particles.size(); ++i)
+      if ((!fluid_only || st.particles.kind[i] == Kind::Fluid) && !(dist && dist->holds_ghosts() && dist->is_ghost(i)))
+        ++c;
+    return dist ? dist->sum(c) : c;
+  };
+  const std::unique_ptr<Scheme> scheme_ptr = make_scheme(s, st, dist);
   Scheme& scheme = *scheme_ptr;
   const int num_bodies = scheme.num_bodies();
   for (int b = static_cast<int>(body_names.size()); b < num_bodies; ++b)
@@ -237,26 +311,32 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
     }
     log.info("restart from ", ckpt_path.string(), " at step ", st.step, ", t = ", st.time, " s");
   } else {
-    prepare_output_dir(out);
+    if (rank == 0) prepare_output_dir(out);
+    if (par) MPI_Barrier(MPI_COMM_WORLD);
     scheme.initialise(st, log);
   }
   log.info(describe(s));
 
-  std::size_t nfluid = 0;
-  for (Kind k : st.particles.kind) nfluid += k == Kind::Fluid;
-  log.info(st.particles.size(), " particles (", nfluid, " fluid, ", st.particles.size() - nfluid,
-           " wall and fictitious), ", s.probes.size(), " probes, ", num_bodies, " bodies");
+  const std::int64_t nall = count_all(false), nfluid = count_all(true);
+  log.info(nall, " particles (", nfluid, " fluid, ", nall - nfluid,
+           " wall and fictitious), ", s.probes.size(), " probes, ", num_bodies, " bodies",
+           par ? ", " + std::to_string(ranks) + " MPI ranks" : std::string());
+  if (dist) log.info("decomposition: ", dist->describe());
 
   const ProbeSampler sampler(s.probes, s.physics.kernel, s.h(), s.dr);
   const std::optional<std::int64_t> resume =
       ckpt ? std::optional<std::int64_t>(st.step - 1) : std::nullopt;
   // Rows are written for the state at t_n before step n is taken; a restart at step n
   // rewrites from row n on.
-  io::CsvSeries probes_csv(out / "probes.csv", sampler.columns(), resume);
-  io::CsvSeries forces_csv(out / "forces.csv", body_force_columns(body_names), resume);
+  // The series are rank 0's.
+  std::optional<io::CsvSeries> probes_csv, forces_csv;
+  if (rank == 0) {
+    probes_csv.emplace(out / "probes.csv", sampler.columns(), resume);
+    forces_csv.emplace(out / "forces.csv", body_force_columns(body_names), resume);
+  }
   // ISPH: the pressure Poisson solve of every step (docs/isph.md "ppe.csv").
   std::optional<io::CsvSeries> ppe_csv;
-  if (s.scheme == SchemeName::Isph)
+  if (s.scheme == SchemeName::Isph && rank == 0)
     ppe_csv.emplace(out / "ppe.csv",
                     std::vector<std::string>{"dt [s]", "iterations", "relative_residual",
                                              "setup [s]", "solve [s]", "rows", "dirichlet_rows"},
@@ -276,25 +356,43 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
     meta.time = st.time;
     meta.step = st.step;
     meta.creator = "sph-solve " + std::string(version());
-    io::write_particle_file(out / name, st.particles, meta, s.output.compression,
-                            s.output.fields);
-    ls.snapshots.push_back({name, st.time, st.particles.size(), s.output.fields});
-    io::write_xdmf_series(out / "particles.xmf", ls.snapshots);
+    std::uint64_t count = st.particles.size();
+    if (dist) {
+      ParticleSet owned = st.particles;
+      owned.permute(dist->owned_rows(st.particles.size()));
+      io::write_particle_file_collective(dist->comm(), out / name, owned, meta,
+                                         s.output.compression, s.output.fields);
+      count = static_cast<std::uint64_t>(dist->sum(static_cast<std::int64_t>(owned.size())));
+    } else {
+      io::write_particle_file(out / name, st.particles, meta, s.output.compression,
+                              s.output.fields);
+    }
+    ls.snapshots.push_back({name, st.time, count, s.output.fields});
+    if (rank == 0) io::write_xdmf_series(out / "particles.xmf", ls.snapshots);
     ++ls.next_output;
     ++sum.snapshots;
   };
   auto flush_all = [&] {
-    probes_csv.flush();
-    forces_csv.flush();
+    if (probes_csv) probes_csv->flush();
+    if (forces_csv) forces_csv->flush();
     if (ppe_csv) ppe_csv->flush();
   };
+  auto sample_probes = [&] {
+    if (!dist) return sampler.sample(st.particles, scheme.grid());
+    std::vector<double> part = sampler.partial(
+        st.particles, scheme.grid(), [&](const Vec3& p) { return dist->owns_point(p); });
+    dist->sum(part);
+    return sampler.finish(part);
+  };
+  std::int64_t particles_now = nall;
 
   for (;;) {
     scheme.prepare(st);
     if (st.time >= ls.next_output * s.output.interval - eps_t) write_snapshot();
     const bool probe_due = st.time >= ls.next_probe_time - eps_t;
     if (probe_due) {
-      probes_csv.add_row(st.step, st.time, sampler.sample(st.particles, scheme.grid()));
+      const std::vector<double> row = sample_probes();
+      if (probes_csv) probes_csv->add_row(st.step, st.time, row);
       ls.next_probe_time = s.output.probe_interval > 0
                                ? (std::floor(st.time / s.output.probe_interval + 1e-9) + 1) *
                                      s.output.probe_interval
@@ -310,14 +408,16 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
       info = scheme.advance(st);
     } catch (const GuardFailure& g) {
       flush_all();
-      write_checkpoint_now(ckpt_path, st, ls, s);
-      throw Error(std::string(g.what()) + "; the last good state (step " + std::to_string(st.step) +
-                  ") is in " + ckpt_path.string());
+      write_checkpoint_now(ckpt_path, st, ls, s, dist);
+      const std::string m = std::string(g.what()) + "; the last good state (step " +
+                            std::to_string(st.step) + ") is in " + ckpt_path.string();
+      if (dist) throw Collective<Error>(m);  // every rank agreed on the guard
+      throw Error(m);
     }
     if (probe_due) {
       std::vector<double> row;
       for (const Vec3& v : scheme.body_forces()) row.insert(row.end(), {v.x(), v.y(), v.z()});
-      forces_csv.add_row(step_n, time_n, row);
+      if (forces_csv) forces_csv->add_row(step_n, time_n, row);
     }
     if (ppe_csv) {
       const std::vector<double> row{info.dt, double(info.ppe_iterations), info.ppe_residual,
@@ -326,12 +426,14 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
       ppe_csv->add_row(step_n, time_n, row);
     }
     if (info.deleted > 0) log.info("step ", step_n, ": ", info.deleted, " fluid particles left through open faces");
-    particle_steps += st.particles.size();
+    if (dist) particles_now = count_all(false);
+    else particles_now = static_cast<std::int64_t>(st.particles.size());
+    particle_steps += static_cast<std::uint64_t>(particles_now);
     ++sum.steps;
 
     if (s.output.checkpoint_every > 0 && st.step % s.output.checkpoint_every == 0) {
       flush_all();
-      write_checkpoint_now(ckpt_path, st, ls, s);
+      write_checkpoint_now(ckpt_path, st, ls, s, dist);
     }
     const auto now = std::chrono::steady_clock::now();
     const double since = std::chrono::duration<double>(now - last_progress).count();
@@ -356,14 +458,42 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& log
     }
   }
   flush_all();
-  write_checkpoint_now(ckpt_path, st, ls, s);
+  write_checkpoint_now(ckpt_path, st, ls, s, dist);
 
   sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sum.last_step = st.step;
   sum.time = st.time;
-  sum.particles = st.particles.size();
-  sum.fluid = 0;
-  for (Kind k : st.particles.kind) sum.fluid += k == Kind::Fluid;
+  sum.particles = static_cast<std::size_t>(count_all(false));
+  sum.fluid = static_cast<std::size_t>(count_all(true));
+  sum.ranks = ranks;
+  if (dist) {
+    const auto& hs = dist->halo_stats();
+    sum.migrated = static_cast<std::uint64_t>(dist->sum(static_cast<std::int64_t>(hs.migrated)));
+    sum.fluid_ghosts = static_cast<std::uint64_t>(dist->sum(static_cast<std::int64_t>(hs.max_fluid_ghosts)));
+    std::int64_t fl = 0;  // owned (the storage may hold ghosts after the last prepare)
+    for (std::size_t i = 0; i < st.particles.size(); ++i)
+      fl += st.particles.kind[i] == Kind::Fluid && !dist->is_ghost(i);
+    sum.min_fluid_owned = static_cast<std::uint64_t>(-dist->max(-static_cast<double>(fl)));
+    sum.rebalances = dist->balance_stats().rebalances;
+    sum.worst_after_rebalance = dist->balance_stats().worst_after_rebalance;
+    log.info("across ", ranks, " ranks: ", sum.migrated, " migrations, ", sum.fluid_ghosts,
+             " fluid ghosts (most per rank, summed), at least ", sum.min_fluid_owned,
+             " fluid particles per rank, ", sum.rebalances,
+             " rebalances (worst modelled max/mean after one ", sum.worst_after_rebalance, ")");
+    // Per step and rank (docs/scaling.md): mean and largest over the ranks.
+    const double steps = std::max<double>(1.0, static_cast<double>(sum.steps));
+    std::vector<double> per{hs.bytes_sent / steps, hs.mpi_seconds / steps, hs.seconds / steps,
+                            static_cast<double>(hs.ghosts)};
+    std::vector<double> mean = per;
+    dist->sum(mean);
+    for (double& v : mean) v /= ranks;
+    std::vector<double> top(per.size());
+    for (std::size_t k = 0; k < per.size(); ++k) top[k] = dist->max(per[k]);
+    log.info("halo per step and rank (mean / largest): ", mean[0] / 1024.0, " / ", top[0] / 1024.0,
+             " KiB sent, ", 1e3 * mean[1], " / ", 1e3 * top[1], " ms in MPI calls, ",
+             1e3 * mean[2], " / ", 1e3 * top[2], " ms in the halo (packing and sorting included), ",
+             mean[3], " / ", top[3], " ghosts");
+  }
   sum.deleted_open = st.counters.deleted_open;
   sum.constrained = st.counters.constrained;
   sum.particle_steps_per_second = sum.wall_seconds > 0 ? particle_steps / sum.wall_seconds : 0;

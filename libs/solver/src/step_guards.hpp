@@ -98,8 +98,9 @@ inline std::string position_text(const Vec3& x) {
   return o.str();
 }
 
-/// t = 0: there is fluid, and all of it lies inside the domain box; InputError otherwise.
-inline void check_fluid_inside(const Settings& s, const ParticleSet& ps) {
+/// t = 0: there is fluid (unless require_fluid is false: one rank's part may hold none), and
+/// all of it lies inside the domain box; InputError otherwise.
+inline void check_fluid_inside(const Settings& s, const ParticleSet& ps, bool require_fluid = true) {
   std::size_t nfluid = 0;
   const DomainSettings& dom = s.domain;
   for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -113,7 +114,8 @@ inline void check_fluid_inside(const Settings& s, const ParticleSet& ps) {
                          std::string(1, char('x' + k)) +
                          "; enlarge domain.min/domain.max in the case file");
   }
-  if (nfluid == 0) throw InputError("sph-solve: the fluid set is empty: nothing to simulate");
+  if (nfluid == 0 && require_fluid)
+    throw InputError("sph-solve: the fluid set is empty: nothing to simulate");
 }
 
 /// The face policies for fluid particle i's new position x: returns true when it left through

@@ -29,9 +29,11 @@ using detail::hydrostatic_gravity;
 using detail::support_of;
 using detail::up_direction;
 
-Wcsph::Wcsph(const Settings& settings, const SimState& initial)
-    : settings_(settings), grid_(grid_box(settings, initial), support_of(settings), 2) {
+Wcsph::Wcsph(const Settings& settings, const SimState& initial, Distribution* dist)
+    : settings_(settings), dist_(dist),
+      grid_(dist ? dist->global_box() : grid_box(settings, initial), support_of(settings), 2) {
   for (std::int32_t b : initial.particles.body) num_bodies_ = std::max(num_bodies_, b + 1);
+  if (dist_) num_bodies_ = static_cast<int>(dist_->max(num_bodies_));
   const PhysicsSettings& ph = settings_.physics;
   laminar_factor_ = ph.laminar_factor;
   if (ph.laminar_calibration && ph.laminar_factor > 0)
@@ -50,7 +52,7 @@ void Wcsph::initialise(SimState& st, Log& log) {
   const Vec3 up = up_direction(gh);
 
   double top = -std::numeric_limits<double>::infinity(), bottom = -top, umax = 0;
-  std::size_t nfluid = 0;
+  std::int64_t nfluid = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.kind[i] != Kind::Fluid) continue;
     ++nfluid;
@@ -59,7 +61,16 @@ void Wcsph::initialise(SimState& st, Log& log) {
     bottom = std::min(bottom, e);
     umax = std::max(umax, ps.velocity[i].norm());
   }
-  detail::check_fluid_inside(settings_, ps);
+  if (dist_) {
+    dist_->agree([&] { detail::check_fluid_inside(settings_, ps, false); });
+    top = dist_->max(top);
+    bottom = dist_->min(bottom);
+    umax = dist_->max(umax);
+    nfluid = dist_->sum(nfluid);
+    if (nfluid == 0) throw InputError("sph-solve: the fluid set is empty: nothing to simulate");
+  } else {
+    detail::check_fluid_inside(settings_, ps);
+  }
   const double level = ph.has_hydrostatic_level ? ph.hydrostatic_level : top + 0.5 * dr;
   st.hydrostatic_level = level;
 
@@ -77,16 +88,18 @@ void Wcsph::initialise(SimState& st, Log& log) {
 
   // Wet boundary particles (a fluid particle within the kernel support) start hydrostatic
   // like the fluid; dry ones at rho0 (zero pressure), so that a dry floor does not push.
-  spatial::sort_particles(grid_, ps, true);
+  if (dist_) dist_->exchange(st);
+  else spatial::sort_particles(grid_, ps, true);
   std::vector<std::uint8_t> wet(ps.size(), 0);
   spatial::for_each_neighbour(
-      grid_, ps.position, support(),
+      active_grid(), ps.position, support(),
       [&](std::size_t a, std::size_t b, const Vec3&, double) {
         if (ps.kind[a] != Kind::Fluid && ps.kind[b] == Kind::Fluid) wet[a] = 1;
       },
       settings_.threads);
-  std::size_t nwet = 0;
+  std::int64_t nwet = 0, nall = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
+    nall += !ghost(i);
     const double depth = level - up.dot(ps.position[i]);
     double vol = ps.volume[i];
     if (!(vol > 0)) vol = dr * dr * dr;
@@ -97,7 +110,7 @@ void Wcsph::initialise(SimState& st, Log& log) {
       ps.velocity[i] = Vec3::Zero();
       if (wet[i]) {
         rho = sph::hydrostatic_density(eos, g, std::max(depth, 0.0));
-        ++nwet;
+        nwet += !ghost(i);
       }
     }
     ps.density[i] = rho;
@@ -107,16 +120,31 @@ void Wcsph::initialise(SimState& st, Log& log) {
   if (laminar_factor_ != ph.laminar_factor)
     log.info("laminar factor K = ", ph.laminar_factor, " calibrated to ", laminar_factor_,
              " (the term is exact for a quadratic velocity on the initial lattice)");
+  if (dist_) {
+    nwet = dist_->sum(nwet);
+    nall = dist_->sum(nall);
+    // The next prepare() exchanges again: the storage holds owned particles between steps.
+    std::vector<std::size_t> keep;
+    dist_->drop_ghosts(st, {}, keep);
+  }
   log.info("initial state: hydrostatic below z = ", level, " m (", nfluid, " fluid, ", nwet,
-           " wet boundary particles of ", ps.size() - nfluid, ")");
+           " wet boundary particles of ", nall - nfluid, ")");
 }
 
 void Wcsph::prepare(SimState& st) {
   ParticleSet& ps = st.particles;
   const PhysicsSettings& ph = settings_.physics;
-  detail::sort_or_fail(grid_, ps, st.step);
+  spatial::CellGrid& grid = active_grid();
+  if (dist_) {
+    // Migration, ghosts, canonical order; the Verlet arrays travel with their particles.
+    dist_->exchange(st);
+  } else {
+    detail::sort_or_fail(grid_, ps, st.step);
+  }
   const std::size_t n = ps.size();
-  if (st.density_prev.size() == n && st.velocity_prev.size() == n) {
+  if (dist_) {
+    // Exchanged already (or dropped on every rank).
+  } else if (st.density_prev.size() == n && st.velocity_prev.size() == n) {
     // drho_ and u_new_ are free until advance() fills them: no extra buffer per particle.
     gather(st.density_prev, grid_.order(), drho_);
     gather(st.velocity_prev, grid_.order(), u_new_);
@@ -128,9 +156,10 @@ void Wcsph::prepare(SimState& st) {
     if (ph.shepard_every > 0 && st.step > 0 && st.step % ph.shepard_every == 0) {
       scratch_.resize(n);
       scratch2_.resize(n);
-      sph::shepard_density(kernel, grid_, ps, scratch_, scratch2_, settings_.threads);
+      sph::shepard_density(kernel, grid, ps, scratch_, scratch2_, settings_.threads);
       for (std::size_t i = 0; i < n; ++i)
         if (ps.kind[i] == Kind::Fluid) ps.density[i] = scratch_[i];
+      if (dist_) dist_->refresh(ps.density);
       ++st.counters.shepard;
       // Verlet's t_{n-1} density is not filtered: the next step is an Euler step.
       st.density_prev.clear();
@@ -146,7 +175,7 @@ void Wcsph::prepare(SimState& st) {
       scratch_.resize(n);
       scratch2_.resize(n);
       u_visc_.resize(n);
-      sph::adami_boundary(kernel, grid_, ps, ap, {}, scratch_, scratch2_, u_visc_,
+      sph::adami_boundary(kernel, grid, ps, ap, {}, scratch_, scratch2_, u_visc_,
                           settings_.threads);
       for (std::size_t i = 0; i < n; ++i) {
         if (ps.kind[i] == Kind::Fluid) {
@@ -163,10 +192,16 @@ void Wcsph::prepare(SimState& st) {
           ps.density[i] = scratch2_[i];
         }
       }
+      if (dist_) {  // the ghost walls' extrapolated state, from their owners
+        dist_->refresh(ps.pressure);
+        dist_->refresh(ps.density);
+        dist_->refresh(u_visc_);
+      }
     }
     if (ph.kernel_correction) {
       kgc_.resize(n);
-      sph::kernel_correction(kernel, grid_, ps, kgc_, {}, settings_.threads);
+      sph::kernel_correction(kernel, grid, ps, kgc_, {}, settings_.threads);
+      if (dist_) dist_->refresh(kgc_);
     }
     if (ph.shifting) {
       // Skillen et al. 2013 with Lind's free-surface treatment: D = A h |u| dt, with the dt of
@@ -177,13 +212,17 @@ void Wcsph::prepare(SimState& st) {
       shift_.resize(n);
       sph::FreeSurfaceParams fp;
       fp.dr = settings_.dr;
-      sph::free_surface_flags(kernel, grid_, ps, fp, div_, surface_, settings_.threads);
+      sph::free_surface_flags(kernel, grid, ps, fp, div_, surface_, settings_.threads);
+      if (dist_) {
+        dist_->refresh(div_);
+        dist_->refresh(surface_);
+      }
       sph::ShiftingParams sp;
       sp.dr = settings_.dr;
       sp.law = sph::ShiftingLaw::Skillen;
       sp.A = ph.shifting_coefficient;
       sp.dt = st.dt > 0 ? st.dt : 0.4 * settings_.h() / st.c0;
-      sph::shifting(kernel, grid_, ps, sp, surface_, {}, shift_, shift_ws_, settings_.threads);
+      sph::shifting(kernel, grid, ps, sp, surface_, {}, shift_, shift_ws_, settings_.threads);
     }
   });
 }
@@ -199,14 +238,12 @@ void Wcsph::equation_of_state(SimState& st) {
   }
 }
 
-double Wcsph::time_step(const SimState& st, StepInfo& info) const {
+double Wcsph::time_step(const SimState& st, StepInfo& info, double vmax) const {
   if (settings_.time.dt_fixed > 0) {
     info.dt_limit = "fixed";
     return settings_.time.dt_fixed;
   }
   const double h = settings_.h();
-  double vmax = 0;
-  for (double v : visc_) vmax = std::max(vmax, v);
   const double U = st.c0 + vmax;
   double dt = 0.4 * h / U;
   info.dt_limit = "sound speed (0.4 h/U)";
@@ -230,6 +267,7 @@ double Wcsph::time_step(const SimState& st, StepInfo& info) const {
 
 StepInfo Wcsph::advance(SimState& st) {
   ParticleSet& ps = st.particles;
+  spatial::CellGrid& grid = active_grid();
   const PhysicsSettings& ph = settings_.physics;
   const std::size_t n = ps.size();
   const double h = settings_.h();
@@ -293,43 +331,70 @@ StepInfo Wcsph::advance(SimState& st) {
         sph::eta2_of(h), fourtakas ? rho_h_.data() : nullptr, drho_.data()};
     if (verlet) {
       detail::MomentumContinuityFunctor<K> both{mom, con};
-      spatial::for_each_pair_parallel(grid_, ps.position, R, both, settings_.threads);
+      spatial::for_each_pair_parallel(grid, ps.position, R, both, settings_.threads);
     } else {
-      spatial::for_each_pair_parallel(grid_, ps.position, R, mom, settings_.threads);
+      spatial::for_each_pair_parallel(grid, ps.position, R, mom, settings_.threads);
     }
 
-    // Accelerations at t_n and the time step.
+    // Accelerations at t_n and the time step (ghosts' sums are partial: their owners count).
+    double vmax = 0;
     for (std::size_t i = 0; i < n; ++i) {
+      if (ghost(i)) continue;
+      vmax = std::max(vmax, visc_[i]);
       if (ps.kind[i] != Kind::Fluid) continue;
       const Vec3 a = force_[i] / ps.mass[i] + ph.gravity;
       info.max_accel = std::max(info.max_accel, a.norm());
       info.max_speed = std::max(info.max_speed, ps.velocity[i].norm());
     }
-    info.dt = time_step(st, info);
+    if (dist_) {
+      vmax = dist_->max(vmax);
+      info.max_accel = dist_->max(info.max_accel);
+      info.max_speed = dist_->max(info.max_speed);
+    }
+    info.dt = time_step(st, info, vmax);
     const double dt = info.dt;
     detail::check_time_step(settings_, st, info, "max |a| = " + std::to_string(info.max_accel) + " m/s^2");
 
     // u_{n+1} for the fluid; boundary particles keep theirs (zero).
-    for (std::size_t i = 0; i < n; ++i) {
-      if (ps.kind[i] != Kind::Fluid) {
-        u_new_[i] = ps.velocity[i];
-        continue;
+    guarded([&] {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (ps.kind[i] != Kind::Fluid || ghost(i)) {
+          u_new_[i] = ps.velocity[i];
+          continue;
+        }
+        const Vec3 a = force_[i] / ps.mass[i] + ph.gravity;
+        u_new_[i] = euler ? Vec3(ps.velocity[i] + dt * a) : Vec3(st.velocity_prev[i] + (2 * dt) * a);
+        if (!u_new_[i].allFinite()) {
+          std::ostringstream o;
+          o << "step " << st.step << ", t = " << st.time << " s: fluid particle " << ps.id[i]
+            << " at " << detail::position_text(ps.position[i])
+            << " got a non-finite velocity (NaN/Inf in its forces)";
+          throw GuardFailure(o.str(), st.step, ps.id[i]);
+        }
       }
-      const Vec3 a = force_[i] / ps.mass[i] + ph.gravity;
-      u_new_[i] = euler ? Vec3(ps.velocity[i] + dt * a) : Vec3(st.velocity_prev[i] + (2 * dt) * a);
-      if (!u_new_[i].allFinite()) {
-        std::ostringstream o;
-        o << "step " << st.step << ", t = " << st.time << " s: fluid particle " << ps.id[i]
-          << " at " << detail::position_text(ps.position[i])
-          << " got a non-finite velocity (NaN/Inf in its forces)";
-        throw GuardFailure(o.str(), st.step, ps.id[i]);
-      }
-    }
+    });
 
-    if (!verlet) spatial::for_each_pair_parallel(grid_, ps.position, R, con, settings_.threads);
+    if (!verlet) {
+      if (dist_) dist_->refresh(u_new_);
+      spatial::for_each_pair_parallel(grid, ps.position, R, con, settings_.threads);
+    }
   });
 
-  body_force_ = sum_body_forces(ps, force_, num_bodies_);
+  if (dist_) {
+    // Each rank sums its own walls; the sum over ranks is the force (in another order than
+    // on one rank: equal to round-off).
+    for (std::size_t i = 0; i < n; ++i)
+      if (ghost(i)) force_[i] = Vec3::Zero();
+    body_force_ = sum_body_forces(ps, force_, num_bodies_);
+    std::vector<double> f(3 * body_force_.size());
+    for (std::size_t b = 0; b < body_force_.size(); ++b)
+      for (int k = 0; k < 3; ++k) f[3 * b + k] = body_force_[b][k];
+    dist_->sum(f);
+    for (std::size_t b = 0; b < body_force_.size(); ++b)
+      body_force_[b] = Vec3(f[3 * b], f[3 * b + 1], f[3 * b + 2]);
+  } else {
+    body_force_ = sum_body_forces(ps, force_, num_bodies_);
+  }
 
   // Check everything before writing anything.
   const double dt = info.dt;
@@ -345,22 +410,25 @@ StepInfo Wcsph::advance(SimState& st) {
   };
   leaving_.clear();
   fix_.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double rho = density_new(i);
-    if (!(rho > 0) || !std::isfinite(rho)) {
-      std::ostringstream o;
-      o << "step " << st.step << ", t = " << st.time << " s: " << kind_name(ps.kind[i])
-        << " particle " << ps.id[i] << " at " << detail::position_text(ps.position[i])
-        << " got the density " << rho << " kg/m^3 (NaN, Inf or not positive)";
-      throw GuardFailure(o.str(), st.step, ps.id[i]);
+  guarded([&] {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (ghost(i)) continue;
+      const double rho = density_new(i);
+      if (!(rho > 0) || !std::isfinite(rho)) {
+        std::ostringstream o;
+        o << "step " << st.step << ", t = " << st.time << " s: " << kind_name(ps.kind[i])
+          << " particle " << ps.id[i] << " at " << detail::position_text(ps.position[i])
+          << " got the density " << rho << " kg/m^3 (NaN, Inf or not positive)";
+        throw GuardFailure(o.str(), st.step, ps.id[i]);
+      }
+      if (ps.kind[i] != Kind::Fluid) continue;
+      Vec3 x = ps.position[i] + displacement(i);
+      if (ph.shifting && !shift_.empty()) x += shift_[i];
+      if (detail::settle_position(settings_, ps, wall_slot_.data() + detail::kWallSlots * i, i, x,
+                                  u_new_[i], st.step, st.time, fix_, info.constrained))
+        leaving_.push_back(i);
     }
-    if (ps.kind[i] != Kind::Fluid) continue;
-    Vec3 x = ps.position[i] + displacement(i);
-    if (ph.shifting && !shift_.empty()) x += shift_[i];
-    if (detail::settle_position(settings_, ps, wall_slot_.data() + detail::kWallSlots * i, i, x,
-                                u_new_[i], st.step, st.time, fix_, info.constrained))
-      leaving_.push_back(i);
-  }
+  });
 
   // Commit.
   const auto ni = static_cast<std::ptrdiff_t>(n);
@@ -384,6 +452,13 @@ StepInfo Wcsph::advance(SimState& st) {
     ps.density[i] = rho;
   }
   for (const auto& [i, x] : fix_) ps.position[i] = x;
+  if (dist_) {
+    // The ghosts go with the particles that left: the next prepare() exchanges anew.
+    dist_->drop_ghosts(st, leaving_, keep_);
+    info.constrained = dist_->sum(info.constrained);
+    detail::finish_step(st, info, static_cast<std::size_t>(dist_->sum(static_cast<std::int64_t>(leaving_.size()))), dt);
+    return info;
+  }
   if (!leaving_.empty()) {
     // Particles past an open face (found by the checks above): deleted now and counted; the
     // rest keep their order.

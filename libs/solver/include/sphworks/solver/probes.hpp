@@ -27,6 +27,7 @@
 #include "sphworks/spatial/cell_grid.hpp"
 #include "sphworks/sph/kernels.hpp"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,14 @@ class ProbeSampler {
   /// One value per column. `ps` must be stored in the order of `grid` (grid.build then
   /// ps.permute(grid.order())); grid's edge >= the kernel support.
   std::vector<double> sample(const ParticleSet& ps, const spatial::CellGrid& grid) const;
+
+  /// Across MPI ranks (docs/parallel.md "Probes"): each rank evaluates the points it owns
+  /// (`owns`) and leaves 0 for the others; the element-wise sum of every rank's partial() is
+  /// what finish() turns into sample()'s values, bit for bit (one rank holds each point: x +
+  /// 0 = x). A height probe contributes its whole scan, phi_f at each z_k.
+  std::vector<double> partial(const ParticleSet& ps, const spatial::CellGrid& grid,
+                              const std::function<bool(const Vec3&)>& owns) const;
+  std::vector<double> finish(const std::vector<double>& summed) const;
 
  private:
   std::vector<ProbeSpec> probes_;

@@ -46,6 +46,13 @@ struct RunSummary {
   /// Peak resident memory of the process above what it held before the run (libraries), i.e.
   /// the particles, the cell list, the work arrays and the file buffers; 0: unknown.
   double peak_memory_bytes = 0;
+  // Across MPI ranks (docs/parallel.md); 1 rank: ranks = 1 and the rest 0.
+  int ranks = 1;
+  std::uint64_t migrated = 0;       ///< particles that changed owner, all ranks, whole run
+  std::uint64_t fluid_ghosts = 0;   ///< sum over ranks of the most fluid ghosts a rank held
+  std::uint64_t min_fluid_owned = 0;  ///< the fewest fluid particles a rank owned at the end
+  int rebalances = 0;
+  double worst_after_rebalance = 0;  ///< modelled max/mean work right after a rebalance
 };
 
 RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& options, Log& log);

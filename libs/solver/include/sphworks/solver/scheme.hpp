@@ -62,7 +62,11 @@ class Scheme {
   virtual int num_bodies() const = 0;
 };
 
-/// The scheme of settings.scheme for this initial state.
-std::unique_ptr<Scheme> make_scheme(const Settings& settings, const SimState& initial);
+class Distribution;
+
+/// The scheme of settings.scheme for this initial state; `dist` across MPI ranks (N > 1),
+/// null on one process. ISPH runs on one rank so far (InputError with a Distribution).
+std::unique_ptr<Scheme> make_scheme(const Settings& settings, const SimState& initial,
+                                    Distribution* dist = nullptr);
 
 }  // namespace sphworks::solver

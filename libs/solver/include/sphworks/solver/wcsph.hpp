@@ -19,6 +19,7 @@
 //              guard (GuardFailure) leaves the state at t_n, ready for a checkpoint.
 // Walls (wall and fictitious particles) never move; pairs of two boundary particles are
 // skipped (they exchange nothing in the dynamic boundary).
+#include "sphworks/solver/distribution.hpp"
 #include "sphworks/solver/scheme.hpp"
 #include "sphworks/solver/settings.hpp"
 #include "sphworks/solver/state.hpp"
@@ -43,7 +44,9 @@ class Wcsph final : public Scheme {
  public:
   /// The grid's box: the domain, grown on non-periodic axes to hold every particle of the
   /// initial state plus one kernel support.
-  Wcsph(const Settings& settings, const SimState& initial);
+  /// With a Distribution (MPI, N > 1 ranks): `initial` is this rank's part, the grid is the
+  /// window of the global grid, and every step exchanges ghosts (docs/parallel.md).
+  Wcsph(const Settings& settings, const SimState& initial, Distribution* dist = nullptr);
   ~Wcsph() override;
 
   /// t = 0 only: resolves c0, the hydrostatic density of fluid and wet walls, masses from
@@ -55,7 +58,7 @@ class Wcsph final : public Scheme {
   StepInfo advance(SimState& state) override;
 
   const Settings& settings() const { return settings_; }
-  const spatial::CellGrid& grid() const override { return grid_; }
+  const spatial::CellGrid& grid() const override { return dist_ ? dist_->grid() : grid_; }
   /// Force of the fluid on each body (index = the particles' body field) at t_n, N, after
   /// advance() (summed before any deletion, body_forces.hpp).
   const std::vector<Vec3>& body_forces() const override { return body_force_; }
@@ -65,9 +68,18 @@ class Wcsph final : public Scheme {
 
  private:
   void equation_of_state(SimState& state);
-  double time_step(const SimState& state, StepInfo& info) const;
+  double time_step(const SimState& state, StepInfo& info, double max_visc) const;
+  spatial::CellGrid& active_grid() { return dist_ ? dist_->grid() : grid_; }
+  bool ghost(std::size_t i) const { return dist_ && dist_->is_ghost(i); }
+  // Runs a step's guards; across ranks every rank then stops alike (Distribution::agree).
+  template <class F>
+  void guarded(F&& f) {
+    if (dist_) dist_->agree(f);
+    else f();
+  }
 
   Settings settings_;
+  Distribution* dist_ = nullptr;
   spatial::CellGrid grid_;
   // Per-particle work arrays, reused every step (no allocation once the count is stable).
   int num_bodies_ = 0;
