@@ -31,7 +31,7 @@ run() {  # ranks threads
   r=$(grep -o '[0-9.e+]* particle-steps/s;' "$dir/$name.log" | tail -1 | cut -d' ' -f1)
   rate[$name]="$r"
   echo "bench: $n rank(s) x $t thread(s): $r particle-steps/s ($(grep -o '[0-9]* steps in [^,]*' "$dir/$name.log" | tail -1))"
-  grep -h 'halo per step' "$dir/$name.log" | sed 's/^.*halo/bench:   halo/' || true
+  grep -h 'halo per step' "$dir/$name.log" | sed 's/^.*halo per step/bench:   halo per step/' || true
 }
 run 1 1
 run 2 1

@@ -9,6 +9,7 @@
 // and with SPHWORKS_MPI_LONG the probes to t = 1.0 s on 1, 2, 4 ranks (label `long`: ~13 min
 // on 2 cores).
 #include "sphworks/io/checkpoint_file.hpp"
+#include "csv_table.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -92,30 +93,20 @@ Machinery machinery(const std::string& log, int ranks) {
   return m;
 }
 
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  int column(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    return -1;
-  }
-};
+using Csv = sphworks::test::CsvTable;
+const auto read_csv = sphworks::test::read_csv_table;
 
-Csv read_csv(const fs::path& p) {
-  Csv s;
-  std::istringstream f(sphworks::test::read_text(p));
-  std::string line;
-  std::getline(f, line);
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) s.header.push_back(c);
-  while (std::getline(f, line)) {
-    std::vector<double> r;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) r.push_back(std::stod(c));
-    if (r.size() == s.header.size()) s.rows.push_back(r);
-  }
-  return s;
+// The inputs of the `ci` variant (sph-mesh2particles, sph-wall) in base/inputs.
+void prepare_inputs(const fs::path& base) {
+  const std::string args = " -q " + quote(kCase) + " --variant ci ";
+  ASSERT_EQ(run(quote(sphworks::test::app("sph-mesh2particles")) + args + "--out-dir " +
+                quote(base / "inputs"))
+                .exit_code,
+            0);
+  ASSERT_EQ(run(quote(sphworks::test::app("sph-wall")) + args + "--run-dir " +
+                quote(base / "inputs"))
+                .exit_code,
+            0);
 }
 
 // The probe series of two runs, row by row: the largest difference of each column.
@@ -133,15 +124,7 @@ double largest_probe_difference(const fs::path& a, const fs::path& b) {
 #ifndef SPHWORKS_MPI_LONG
 TEST(MpiSpheric, SameParticlesOnOneTwoFourRanksAndARestartOnThree) {
   const fs::path base = sphworks::test::scratch_dir();
-  const std::string args = " -q " + quote(kCase) + " --variant ci ";
-  ASSERT_EQ(run(quote(sphworks::test::app("sph-mesh2particles")) + args + "--out-dir " +
-                quote(base / "inputs"))
-                .exit_code,
-            0);
-  ASSERT_EQ(run(quote(sphworks::test::app("sph-wall")) + args + "--run-dir " +
-                quote(base / "inputs"))
-                .exit_code,
-            0);
+  ASSERT_NO_FATAL_FAILURE(prepare_inputs(base));
 
   // The reference: one rank (its two threads give the same sums as one, pair_loop.hpp).
   const fs::path r1 = run_folder(base, "r1");
@@ -191,15 +174,7 @@ namespace {
 // (floor 50 Pa), row by row (the same steps: the time step is reduced over ranks exactly).
 TEST(MpiSpheric, ProbesToOneSecondOnOneTwoFourRanks) {
   const fs::path base = sphworks::test::scratch_dir();
-  const std::string args = " -q " + quote(kCase) + " --variant ci ";
-  ASSERT_EQ(run(quote(sphworks::test::app("sph-mesh2particles")) + args + "--out-dir " +
-                quote(base / "inputs"))
-                .exit_code,
-            0);
-  ASSERT_EQ(run(quote(sphworks::test::app("sph-wall")) + args + "--run-dir " +
-                quote(base / "inputs"))
-                .exit_code,
-            0);
+  ASSERT_NO_FATAL_FAILURE(prepare_inputs(base));
   const std::string to_1s = "--set solver.t_end=1.0 --set output.interval=0.5";
   const fs::path r1 = run_folder(base, "r1");
   ASSERT_EQ(solve(1, r1, to_1s, 2).exit_code, 0);

@@ -6,6 +6,7 @@
 // Built twice (tests/validation/CMakeLists.txt): WCSPH, and with SPHWORKS_SPHERIC_ISPH the
 // ISPH scheme (solver.scheme = isph, label `open` until it meets the same numbers).
 #include "sphworks/io/checkpoint_file.hpp"
+#include "csv_table.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -22,30 +23,8 @@ using sphworks::test::run;
 
 namespace {
 
-struct Series {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  int column(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
-  }
-};
-
-Series read_csv(const fs::path& p) {
-  Series s;
-  std::ifstream f(p);
-  std::string line;
-  std::getline(f, line);
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) s.header.push_back(c);
-  while (std::getline(f, line)) {
-    std::vector<double> r;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) r.push_back(std::stod(c));
-    if (r.size() == s.header.size()) s.rows.push_back(r);
-  }
-  return s;
-}
+using Series = sphworks::test::CsvTable;
+const auto read_csv = sphworks::test::read_csv_table;
 
 // The MARIN file: time, P1..P8, then the columns labelled H1..H4 (H1 and H3 swapped, README §4:
 // the gauge at x = 0.992 (H2) is column 11, the reservoir gauge H4 column 13).
