@@ -74,6 +74,20 @@ void unpack(const unsigned char* in, std::size_t count, ParticleSet& ps,
   for (auto* a : xv) get(*a, a->size());
 }
 
+// The extra arrays follow a permute of the particles: a[i] <- a[idx[i]].
+template <class T>
+void gather_one(std::vector<T>& a, std::span<const std::size_t> idx) {
+  std::vector<T> out(idx.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) out[i] = a[idx[i]];
+  a.swap(out);
+}
+
+void gather_extras(std::span<std::vector<double>* const> xd,
+                   std::span<std::vector<Vec3>* const> xv, std::span<const std::size_t> idx) {
+  for (auto* a : xd) gather_one(*a, idx);
+  for (auto* a : xv) gather_one(*a, idx);
+}
+
 void check(int rc, const char* what) {
   if (rc != MPI_SUCCESS) throw Error(std::string("halo: ") + what + " failed");
 }
@@ -259,18 +273,7 @@ void Halo::exchange(ParticleSet& ps, std::span<std::vector<double>* const> xd,
     stats_.bytes_sent += sbuf_.size();
     std::sort(keep.begin(), keep.end());
     ps.permute(keep);
-    std::vector<double> tmp;
-    for (auto* a : xd) {
-      tmp.resize(keep.size());
-      for (std::size_t k = 0; k < keep.size(); ++k) tmp[k] = (*a)[keep[k]];
-      a->swap(tmp);
-    }
-    std::vector<Vec3> tmpv;
-    for (auto* a : xv) {
-      tmpv.resize(keep.size());
-      for (std::size_t k = 0; k < keep.size(); ++k) tmpv[k] = (*a)[keep[k]];
-      a->swap(tmpv);
-    }
+    gather_extras(xd, xv, keep);
     for (std::size_t k = 0; k < peers.size(); ++k)
       if (rc[k] > 0) unpack(rbuf_.data() + roff[k], rc[k] / pbytes, ps, xd, xv);
   }
@@ -384,18 +387,7 @@ void Halo::exchange(ParticleSet& ps, std::span<std::vector<double>* const> xd,
   std::vector<std::size_t> where(ps.size(), kDropped);
   for (std::size_t i = 0; i < order.size(); ++i) where[order[i]] = i;
   ps.permute(order);
-  std::vector<double> tmp;
-  for (auto* a : xd) {
-    tmp.resize(order.size());
-    for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = (*a)[order[i]];
-    a->swap(tmp);
-  }
-  std::vector<Vec3> tmpv;
-  for (auto* a : xv) {
-    tmpv.resize(order.size());
-    for (std::size_t i = 0; i < order.size(); ++i) tmpv[i] = (*a)[order[i]];
-    a->swap(tmpv);
-  }
+  gather_extras(xd, xv, order);
   ghost_.assign(ps.size(), 0);
   stats_.ghosts = ps.size() - owned_;
   stats_.fluid_ghosts = 0;

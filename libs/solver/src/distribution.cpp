@@ -44,7 +44,7 @@ Distribution::Distribution(MPI_Comm comm, const Settings& settings, const SimSta
       halo_(comm, spatial::CellGrid(global_box_, detail::support_of(settings), 2)) {
   // Periodic axes are cut only when the others cannot take the ranks: spanned whole, their
   // images come from the pair loops' shifts and the sums stay bit-identical to one rank's.
-  const spatial::CellGrid g(global_box_, detail::support_of(settings), 2);
+  const spatial::CellGrid& g = halo_.global_grid();
   const std::array<int, 3> cells{g.cells(0), g.cells(1), g.cells(2)};
   for (int k = 0; k < 3; ++k) cut_allowed_[k] = !global_box_.periodic[k];
   if (!parallel::fits(cells, cut_allowed_, size())) cut_allowed_ = {true, true, true};
@@ -222,16 +222,13 @@ void Distribution::drop_ghosts(SimState& st, const std::vector<std::size_t>& als
   holds_ghosts_ = false;
   if (keep.size() == ps.size()) return;
   ps.permute(keep);
-  const std::size_t n = keep.size();
   if (!st.density_prev.empty()) {
-    std::vector<double> d(n);
-    for (std::size_t k = 0; k < n; ++k) d[k] = st.density_prev[keep[k]];
-    st.density_prev.swap(d);
+    std::vector<double> tmp;
+    detail::gather(st.density_prev, keep, tmp);
   }
   if (!st.velocity_prev.empty()) {
-    std::vector<Vec3> v(n);
-    for (std::size_t k = 0; k < n; ++k) v[k] = st.velocity_prev[keep[k]];
-    st.velocity_prev.swap(v);
+    std::vector<Vec3> tmp;
+    detail::gather(st.velocity_prev, keep, tmp);
   }
 }
 

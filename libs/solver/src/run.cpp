@@ -426,8 +426,7 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
       ppe_csv->add_row(step_n, time_n, row);
     }
     if (info.deleted > 0) log.info("step ", step_n, ": ", info.deleted, " fluid particles left through open faces");
-    if (dist) particles_now = count_all(false);
-    else particles_now = static_cast<std::int64_t>(st.particles.size());
+    particles_now -= info.deleted;  // over every rank (finish_step counts them all)
     particle_steps += static_cast<std::uint64_t>(particles_now);
     ++sum.steps;
 

@@ -136,22 +136,22 @@ void Wcsph::prepare(SimState& st) {
   const PhysicsSettings& ph = settings_.physics;
   spatial::CellGrid& grid = active_grid();
   if (dist_) {
-    // Migration, ghosts, canonical order; the Verlet arrays travel with their particles.
+    // Migration, ghosts, canonical order; the Verlet arrays travel with their particles (or
+    // are dropped on every rank).
     dist_->exchange(st);
   } else {
     detail::sort_or_fail(grid_, ps, st.step);
+    const std::size_t n = ps.size();
+    if (st.density_prev.size() == n && st.velocity_prev.size() == n) {
+      // drho_ and u_new_ are free until advance() fills them: no extra buffer per particle.
+      gather(st.density_prev, grid_.order(), drho_);
+      gather(st.velocity_prev, grid_.order(), u_new_);
+    } else {
+      st.density_prev.clear();
+      st.velocity_prev.clear();
+    }
   }
   const std::size_t n = ps.size();
-  if (dist_) {
-    // Exchanged already (or dropped on every rank).
-  } else if (st.density_prev.size() == n && st.velocity_prev.size() == n) {
-    // drho_ and u_new_ are free until advance() fills them: no extra buffer per particle.
-    gather(st.density_prev, grid_.order(), drho_);
-    gather(st.velocity_prev, grid_.order(), u_new_);
-  } else {
-    st.density_prev.clear();
-    st.velocity_prev.clear();
-  }
   sph::with_kernel(ph.kernel, settings_.h(), [&](const auto& kernel) {
     if (ph.shepard_every > 0 && st.step > 0 && st.step % ph.shepard_every == 0) {
       scratch_.resize(n);

@@ -70,8 +70,6 @@ class Decomposition {
     bool operator==(const Node&) const = default;
   };
 
-  /// One box over a 1 x 1 x 1 grid: a placeholder for a member assigned later.
-  Decomposition() : Decomposition(std::array<int, 3>{1, 1, 1}) {}
   /// One box over the whole grid (1 rank). Throws sphworks::Error when some count is < 1.
   explicit Decomposition(std::array<int, 3> cells);
 
