@@ -13,6 +13,9 @@ target_sources(sphworks_solver PRIVATE src/probes.cpp src/body_forces.cpp)
 # --- settings from the case and presets, the WCSPH scheme, the run loop ---
 target_sources(sphworks_solver PRIVATE src/settings.cpp src/scheme.cpp src/wcsph.cpp src/run.cpp)
 
+# --- open boundaries: inflow zones (buffers that create particles) and outflow zones ---
+target_sources(sphworks_solver PRIVATE src/open_boundary_settings.cpp src/inflow.cpp)
+
 # --- ISPH: the projection scheme, its pressure Poisson solve through hypre (BiCGSTAB with
 # BoomerAMG or Jacobi), the MPI session it needs ---
 target_sources(sphworks_solver PRIVATE src/isph.cpp src/ppe_solver.cpp src/mpi_session.cpp)

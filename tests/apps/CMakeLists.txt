@@ -35,3 +35,9 @@ sphworks_test(test_app_solve_mpi SOURCES test_solve_mpi.cpp LIBS sphworks::io sp
               LABELS apps TIMEOUT 600)
 target_compile_definitions(test_app_solve_mpi PRIVATE SPHWORKS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(test_app_solve_mpi sph-solve)
+
+# sph-solve with inflow and outflow zones: the mass balance on 1 and 2 ranks, restart, bad input.
+sphworks_test(test_app_solve_inflow SOURCES test_solve_inflow.cpp LIBS sphworks::io sphworks_hdf5
+              LABELS apps TIMEOUT 900)
+target_compile_definitions(test_app_solve_inflow PRIVATE SPHWORKS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+add_dependencies(test_app_solve_inflow sph-solve sph-wall sph-mesh2particles)

@@ -56,7 +56,7 @@ sphworks_test(test_post_maps_unit SOURCES post/test_pressure_map.cpp post/test_d
 
 # --- solver: probes, forces per body ---
 sphworks_test(test_solver_probes SOURCES solver/test_probes.cpp solver/test_body_forces.cpp
-  solver/test_settings.cpp
+  solver/test_settings.cpp solver/test_inflow.cpp
   LIBS sphworks::solver)
 
 # --- io: solver outputs (XDMF index, CSV series, checkpoints) ---

@@ -51,3 +51,9 @@ sphworks_test(test_validation_mpi_long SOURCES test_mpi_spheric.cpp
 target_compile_definitions(test_validation_mpi_long PRIVATE SPHWORKS_MPIEXEC="${MPIEXEC_EXECUTABLE}"
                            SPHWORKS_MPI_LONG)
 add_dependencies(test_validation_mpi_long sph-mesh2particles sph-wall sph-solve)
+
+# --- open boundaries: a steady channel fed by a velocity inlet (WCSPH, ISPH), a constant-head
+# reservoir over a weir (cases/inflow-channel, cases/weir) ---
+sphworks_test(test_validation_open_boundaries SOURCES test_open_boundaries.cpp
+  LIBS sphworks::io sphworks_hdf5 LABELS validation TIMEOUT 1200)
+add_dependencies(test_validation_open_boundaries sph-mesh2particles sph-wall sph-solve sph-post)

@@ -345,6 +345,64 @@ void probes_section(ParameterTable& t) {
           "Height probe: top of the vertical scan; default the domain's top."));
 }
 
+void open_boundary_section(ParameterTable& t) {
+  t.describe_section("inflow",
+                     "sph-solve: one table per inflow zone, e.g. [inflow.upstream] "
+                     "(docs/open-boundaries.md). A buffer of particle layers behind a plane "
+                     "polygon moves into the domain at a prescribed velocity; each layer that "
+                     "crosses the polygon becomes fluid and a new one is created behind.");
+  t.add(P("inflow.*.type", T::String, "",
+          "`velocity`: the velocity (or discharge) is given; `head`: the velocity is controlled "
+          "to keep the water level at `level` (a constant-head reservoir).")
+            .one_of({"velocity", "head"})
+            .defaults_to("\"velocity\""));
+  t.add(P("inflow.*.polygon", T::String, "m",
+          "The inlet: a plane polygon \"x,y,z; x,y,z; ...\" (at least 3 vertices, in the "
+          "particles' frame like domain.min); its winding gives the inflow direction by the "
+          "right-hand rule.")
+            .require());
+  t.add(P("inflow.*.velocity", T::Real, "m/s",
+          "Velocity through the polygon, along its normal (type head: the initial guess).")
+            .at_least(0));
+  t.add(P("inflow.*.discharge", T::Real, "m^3/s",
+          "Discharge through the polygon instead of a velocity: velocity = discharge / (the "
+          "polygon's lattice points x dr^2), so that exactly this volume enters.")
+            .at_least(0));
+  t.add(P("inflow.*.velocity_series", T::Path, "",
+          "A file of rows `time [s]  velocity [m/s]`: the velocity, linear in between, held "
+          "before the first and after the last row."));
+  t.add(P("inflow.*.discharge_series", T::Path, "",
+          "A file of rows `time [s]  discharge [m^3/s]`, as velocity_series."));
+  t.add(P("inflow.*.level", T::Real, "m",
+          "Elevation (along -gravity) of the water surface at the inlet: the buffer's pressure "
+          "is hydrostatic below it. Type head: the level kept. Default (velocity): the "
+          "polygon's highest vertex."));
+  t.add(P("inflow.*.layers", T::Int, "",
+          "Particle layers in the buffer; 0: enough to fill the kernel support.")
+            .at_least(0)
+            .defaults_to("0"));
+  t.add(P("inflow.*.level_probe", T::Vec3, "m",
+          "Type head: foot (x, y, z_min) of the vertical scan that measures the level, as a "
+          "height probe (in the reservoir, away from the inlet and the crest)."));
+  t.add(P("inflow.*.surface_area", T::Real, "m^2",
+          "Type head: free-surface area of the reservoir, for the controller's gain; default "
+          "the polygon's area.")
+            .above(0));
+  t.add(P("inflow.*.response_time", T::Real, "s",
+          "Type head: time constant of the level controller (critically damped PI).")
+            .above(0)
+            .defaults_to("0.5"));
+
+  t.describe_section("outflow",
+                     "sph-solve: one table per outflow zone, e.g. [outflow.end]: fluid particles "
+                     "past a plane or inside a box are deleted and counted (docs/open-boundaries.md).");
+  t.add(P("outflow.*.point", T::Vec3, "m", "A point of the outflow plane."));
+  t.add(P("outflow.*.normal", T::Vec3, "",
+          "Normal of the outflow plane, pointing out of the flow: particles beyond are deleted."));
+  t.add(P("outflow.*.min", T::Vec3, "m", "Lower corner of an outflow box (instead of a plane)."));
+  t.add(P("outflow.*.max", T::Vec3, "m", "Upper corner of an outflow box."));
+}
+
 void output_section(ParameterTable& t) {
   t.describe_section("output", "Where and how the stages write their files.");
   t.add(P("output.vtk", T::Bool, "",
@@ -440,6 +498,7 @@ ParameterTable build() {
   geometry_section(t);
   solver_section(t);
   probes_section(t);
+  open_boundary_section(t);
   output_section(t);
   post_plot_section(t);
   post_maps_section(t);

@@ -18,41 +18,6 @@
 namespace sphworks::post {
 namespace fs = std::filesystem;
 
-std::vector<Vec3> parse_points(const std::string& text, const std::string& where,
-                               std::size_t min_points) {
-  std::vector<Vec3> pts;
-  std::stringstream all(text);
-  std::string item;
-  const std::string form = "\"x,y,z; x,y,z; ...\" in metres";
-  while (std::getline(all, item, ';')) {
-    if (item.find_first_not_of(" \t") == std::string::npos) continue;  // a trailing ';'
-    std::stringstream one(item);
-    std::string c;
-    std::vector<double> v;
-    while (std::getline(one, c, ',')) {
-      std::size_t used = 0;
-      double x = 0;
-      try {
-        x = std::stod(c, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || c.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(x))
-        throw InputError(where + ": '" + c + "' in point " + std::to_string(pts.size() + 1) +
-                         " is no number; give " + form);
-      v.push_back(x);
-    }
-    if (v.size() != 3)
-      throw InputError(where + ": point " + std::to_string(pts.size() + 1) + " has " +
-                       std::to_string(v.size()) + " coordinates; give " + form);
-    pts.emplace_back(v[0], v[1], v[2]);
-  }
-  if (pts.size() < min_points)
-    throw InputError(where + ": " + std::to_string(pts.size()) + " points; give at least " +
-                     std::to_string(min_points) + " as " + form);
-  return pts;
-}
-
 std::vector<Section> sections_from_case(const io::CaseConfig& cfg) {
   std::vector<Section> out;
   for (const auto& name : cfg.instances("post.section")) {

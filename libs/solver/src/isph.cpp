@@ -108,6 +108,14 @@ void Isph::prepare(SimState& st) {
       sph::free_surface_flags(kernel, grid_, ps, fp, div_, surface_, settings_.threads);
     }
     const bool hydrostatic = settings_.isph.hydrostatic_consistency;
+    // Inflow buffer particles (solver/inflow.hpp) are Dirichlet rows at their prescribed
+    // pressure, like free-surface particles at theirs.
+    has_buffer_ = false;
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.flags[i] & flag::kBuffer) {
+        surface_[i] = 1;
+        has_buffer_ = true;
+      }
     if (settings_.isph.gradient == PressureGradient::Corrected) {
       kgc_.resize(n);
       sph::kernel_correction(kernel, grid_, ps, kgc_, {}, settings_.threads);
@@ -138,7 +146,12 @@ void Isph::prepare(SimState& st) {
         const double vn = nv.norm();
         if (vn > 0) p_dir_[i] = std::max(0.0, -0.5 * settings_.dr * G.dot(nv / vn));
       }
+    } else if (has_buffer_) {
+      p_dir_.assign(n, 0.0);
     }
+    if (has_buffer_)
+      for (std::size_t i = 0; i < n; ++i)
+        if (ps.flags[i] & flag::kBuffer) p_dir_[i] = ps.pressure[i];
     if (ph.shifting) {
       // Skillen et al. 2013 with Lind's free-surface treatment, as in WCSPH (docs/wcsph.md),
       // with the previous step's dt.
@@ -196,6 +209,7 @@ StepInfo Isph::advance(SimState& st) {
   const int threads = settings_.threads;
   const Vec3 g = ph.gravity;
   StepInfo info;
+  const auto buffer = [&](std::size_t i) { return (ps.flags[i] & flag::kBuffer) != 0; };
   for (std::size_t i = 0; i < n; ++i)
     if (ps.kind[i] == Kind::Fluid) info.max_speed = std::max(info.max_speed, ps.velocity[i].norm());
   info.dt = time_step(st, info);
@@ -232,13 +246,17 @@ StepInfo Isph::advance(SimState& st) {
         },
         threads);
     for (std::size_t i = 0; i < n; ++i)
-      u_star_[i] = kind[i] == Kind::Fluid ? Vec3(u[i] + dt * (g + visc_acc_[i])) : Vec3(u[i] + dt * g);
+      u_star_[i] = buffer(i)                ? u[i]
+                   : kind[i] == Kind::Fluid ? Vec3(u[i] + dt * (g + visc_acc_[i]))
+                                            : Vec3(u[i] + dt * g);
 
     // Pressure Poisson equation (eq. 23), solved from the last pressure.
     sph::PpeParams pp{rho0, dt, g, settings_.isph.extrapolated_walls};
     sph::PpeConsistency lin;
     if (settings_.isph.hydrostatic_consistency)
       lin = {Vec3(rho0 * detail::hydrostatic_gravity(settings_)), p_dir_};
+    else if (has_buffer_)
+      lin.dirichlet = p_dir_;
     sph::assemble_ppe(kernel, grid_, ps, pp, u_star_, surface_, parent_, sys_, threads, lin);
     const std::size_t rows = sys_.particle_of.size();
     x_.resize(rows);
@@ -270,6 +288,9 @@ StepInfo Isph::advance(SimState& st) {
     if (settings_.isph.clamp_negative)
       for (std::size_t i = 0; i < n; ++i)
         if (ps.kind[i] == Kind::Fluid) p_new_[i] = std::max(p_new_[i], 0.0);
+    if (has_buffer_)
+      for (std::size_t i = 0; i < n; ++i)
+        if (buffer(i)) p_new_[i] = ps.pressure[i];
 
     // Corrector (eq. 24 or its alternatives) for the fluid, and the pressure force on each
     // boundary particle for forces.csv (sph/isph_terms.hpp).
@@ -282,7 +303,7 @@ StepInfo Isph::advance(SimState& st) {
   });
 
   for (std::size_t i = 0; i < n; ++i) {
-    if (kind[i] != Kind::Fluid) {
+    if (kind[i] != Kind::Fluid || buffer(i)) {
       u_new_[i] = u[i];
       continue;
     }
@@ -303,7 +324,7 @@ StepInfo Isph::advance(SimState& st) {
   leaving_.clear();
   fix_.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    if (kind[i] != Kind::Fluid) continue;
+    if (kind[i] != Kind::Fluid || buffer(i)) continue;  // a buffer moves rigidly
     Vec3 x = ps.position[i] + dt * u_new_[i];
     if (ph.shifting && !shift_.empty()) x += shift_[i];
     if (detail::settle_position(settings_, ps, wall_slot_.data() + detail::kWallSlots * i, i, x,
@@ -316,13 +337,15 @@ StepInfo Isph::advance(SimState& st) {
     ps.pressure[i] = p_new_[i];
     if (kind[i] != Kind::Fluid) continue;
     ps.position[i] += dt * u_new_[i];
-    if (ph.shifting && !shift_.empty()) ps.position[i] += shift_[i];
+    if (ph.shifting && !shift_.empty() && !buffer(i)) ps.position[i] += shift_[i];
     ps.velocity[i] = u_new_[i];
   }
   for (const auto& [i, x] : fix_) ps.position[i] = x;
+  double left_mass = 0;
+  for (std::size_t i : leaving_) left_mass += ps.mass[i];
   if (!leaving_.empty()) detail::delete_particles(ps, leaving_, keep_);
   st.accel_prev = info.max_accel;
-  detail::finish_step(st, info, leaving_.size(), dt);
+  detail::finish_step(st, info, leaving_.size(), left_mass, dt);
   return info;
 }
 

@@ -13,6 +13,7 @@
 #include "sphworks/io/xdmf.hpp"
 #include "sphworks/solver/body_forces.hpp"
 #include "sphworks/solver/distribution.hpp"
+#include "sphworks/solver/inflow.hpp"
 #include "sphworks/solver/probes.hpp"
 #include "sphworks/solver/scheme.hpp"
 
@@ -59,7 +60,7 @@ struct LoopState {
 };
 
 io::CheckpointState to_checkpoint(const SimState& st, const LoopState& ls, const Settings& s,
-                                  bool with_verlet = true) {
+                                  const Inflow* inflow, bool with_verlet = true) {
   io::CheckpointState c;
   c.reals["time"] = st.time;
   c.reals["dt"] = st.dt;
@@ -73,6 +74,10 @@ io::CheckpointState to_checkpoint(const SimState& st, const LoopState& ls, const
   c.integers["deleted_open"] = st.counters.deleted_open;
   c.integers["shepard"] = st.counters.shepard;
   c.integers["constrained"] = st.counters.constrained;
+  c.integers["entered"] = st.counters.entered;
+  c.reals["entered_mass"] = st.counters.entered_mass;
+  c.reals["deleted_mass"] = st.counters.deleted_mass;
+  if (inflow) inflow->save(c);
   c.integers["next_output"] = ls.next_output;
   c.strings["kernel"] = std::string(sph::kernel_name(s.physics.kernel));
   c.strings["preset"] = s.physics.preset;
@@ -107,13 +112,13 @@ auto need(const Map& m, const std::string& key, const fs::path& file) {
 const std::map<std::string, int> kVerletArrays{{"verlet_density", 1}, {"verlet_velocity", 3}};
 
 void write_checkpoint_now(const fs::path& path, const SimState& st, const LoopState& ls,
-                          const Settings& s, const Distribution* dist) {
+                          const Settings& s, const Distribution* dist, const Inflow* inflow) {
   io::ParticleMetadata meta = st.meta;
   meta.time = st.time;
   meta.step = st.step;
   meta.creator = "sph-solve " + std::string(version());
   if (!dist) {
-    io::write_checkpoint(path, st.particles, meta, to_checkpoint(st, ls, s));
+    io::write_checkpoint(path, st.particles, meta, to_checkpoint(st, ls, s, inflow));
     return;
   }
   // Across ranks: the owned rows of every rank, with their Verlet state, in one file.
@@ -131,7 +136,7 @@ void write_checkpoint_now(const fs::path& path, const SimState& st, const LoopSt
     }
   }
   io::write_checkpoint_collective(dist->comm(), path, owned, meta,
-                                  to_checkpoint(st, ls, s, false), arrays,
+                                  to_checkpoint(st, ls, s, inflow, false), arrays,
                                   verlet ? kVerletArrays : std::map<std::string, int>{});
 }
 
@@ -143,7 +148,7 @@ void prepare_output_dir(const fs::path& out) {
       const std::string n = e.path().filename().string();
       const bool ours = (n.rfind("snap_", 0) == 0 && e.path().extension() == ".h5") ||
                         n == "particles.xmf" || n == "probes.csv" || n == "forces.csv" ||
-                        n == "ppe.csv" || n == "checkpoint.h5";
+                        n == "ppe.csv" || n == "mass.csv" || n == "checkpoint.h5";
       if (ours) fs::remove(e.path());
     }
   }
@@ -256,16 +261,34 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
     dist_storage->set_log(&log);
   }
   Distribution* const dist = dist_storage ? &*dist_storage : nullptr;
-  // Particle counts over every rank's owned particles (between steps a rank holds no ghost).
-  const auto count_all = [&](bool fluid_only) {
+  // Particle counts over every rank's owned particles (between steps a rank holds no ghost):
+  // all of them, the fluid (inflow buffers not counted), the inflow buffers.
+  enum class Count { All, Fluid, Buffer };
+  const auto count_all = [&](Count what) {
     std::int64_t c = 0;
-    for (std::size_t i = 0; i < st.particles.size(); ++i)
-      if ((!fluid_only || st.particles.kind[i] == Kind::Fluid) && !(dist && dist->holds_ghosts() && dist->is_ghost(i)))
-        ++c;
+    const ParticleSet& ps = st.particles;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (dist && dist->holds_ghosts() && dist->is_ghost(i)) continue;
+      const bool fluid = ps.kind[i] == Kind::Fluid, buffer = Inflow::is_buffer(ps, i);
+      c += what == Count::All || (what == Count::Fluid && fluid && !buffer) ||
+           (what == Count::Buffer && buffer);
+    }
     return dist ? dist->sum(c) : c;
   };
   const std::unique_ptr<Scheme> scheme_ptr = make_scheme(s, st, dist);
   Scheme& scheme = *scheme_ptr;
+  // Inflow zones (docs/open-boundaries.md): the same settings on every rank, so any input
+  // error is thrown alike everywhere.
+  std::optional<Inflow> inflow_storage;
+  if (!s.inflows.empty()) {
+    try {
+      inflow_storage.emplace(s, cfg.vec3("lattice.origin"));
+    } catch (const InputError& e) {
+      if (dist) throw Collective<InputError>(e.what());
+      throw;
+    }
+  }
+  Inflow* const inflow = inflow_storage ? &*inflow_storage : nullptr;
   const int num_bodies = scheme.num_bodies();
   for (int b = static_cast<int>(body_names.size()); b < num_bodies; ++b)
     body_names.push_back("body" + std::to_string(b));
@@ -282,6 +305,10 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
     st.counters.deleted_open = need(c.integers, "deleted_open", ckpt_path);
     st.counters.shepard = need(c.integers, "shepard", ckpt_path);
     st.counters.constrained = need(c.integers, "constrained", ckpt_path);
+    if (const auto it = c.integers.find("entered"); it != c.integers.end()) st.counters.entered = it->second;
+    if (const auto it = c.reals.find("entered_mass"); it != c.reals.end()) st.counters.entered_mass = it->second;
+    if (const auto it = c.reals.find("deleted_mass"); it != c.reals.end()) st.counters.deleted_mass = it->second;
+    if (inflow) inflow->load(c, ckpt_path.string());
     ls.next_output = need(c.integers, "next_output", ckpt_path);
     ls.next_probe_time = need(c.reals, "next_probe_time", ckpt_path);
     const std::string kernel = need(c.strings, "kernel", ckpt_path);
@@ -311,15 +338,35 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
     }
     log.info("restart from ", ckpt_path.string(), " at step ", st.step, ", t = ", st.time, " s");
   } else {
+    if (inflow) {  // before anything is written
+      if (dist) dist->agree([&] { inflow->check_buffers_free(st.particles); });
+      else inflow->check_buffers_free(st.particles);
+    }
     if (rank == 0) prepare_output_dir(out);
     if (par) MPI_Barrier(MPI_COMM_WORLD);
+    if (inflow) inflow->create_initial(st, dist);
     scheme.initialise(st, log);
+    if (inflow) inflow->settle_initial(st);
   }
+  if (inflow)
+    for (const InflowZone& z : inflow->zones())
+      log.info("inflow ", z.spec->name, ": ", z.points.size(), " lattice points (", z.lattice_area,
+               " m^2 of a ", z.polygon_area, " m^2 polygon), normal (", z.normal.transpose(),
+               "), ", z.layers, " buffer layers, level ", z.level, " m, ",
+               z.spec->type == InflowType::Head ? "head kept by the inflow velocity"
+                                                : "velocity " + std::to_string(z.velocity) +
+                                                      " m/s at t = " + std::to_string(st.time) +
+                                                      " s");
+  for (const OutflowSpec& o : s.domain.outflows)
+    log.info("outflow ", o.name, ": fluid deleted ",
+             o.box ? "inside a box" : "past a plane", "");
   log.info(describe(s));
 
-  const std::int64_t nall = count_all(false), nfluid = count_all(true);
-  log.info(nall, " particles (", nfluid, " fluid, ", nall - nfluid,
-           " wall and fictitious), ", s.probes.size(), " probes, ", num_bodies, " bodies",
+  const std::int64_t nall = count_all(Count::All), nfluid = count_all(Count::Fluid),
+                     nbuffer = count_all(Count::Buffer);
+  log.info(nall, " particles (", nfluid, " fluid, ",
+           nbuffer > 0 ? std::to_string(nbuffer) + " in inflow buffers, " : std::string(),
+           nall - nfluid - nbuffer, " wall and fictitious), ", s.probes.size(), " probes, ", num_bodies, " bodies",
            par ? ", " + std::to_string(ranks) + " MPI ranks" : std::string());
   if (dist) log.info("decomposition: ", dist->describe());
 
@@ -341,6 +388,32 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
                     std::vector<std::string>{"dt [s]", "iterations", "relative_residual",
                                              "setup [s]", "solve [s]", "rows", "dirichlet_rows"},
                     resume);
+
+  // The mass balance at every snapshot (docs/open-boundaries.md "mass.csv"): the fluid inside
+  // equals the fluid at t = 0 plus what entered minus what left, in particles exactly.
+  std::optional<io::CsvSeries> mass_csv;
+  if (rank == 0) {
+    std::vector<std::string> cols{"fluid [-]", "entered [-]", "left [-]", "buffer [-]",
+                                  "fluid [kg]", "entered [kg]", "left [kg]"};
+    if (inflow)
+      for (const InflowZone& z : inflow->zones()) {
+        cols.push_back(z.spec->name + " velocity [m/s]");
+        cols.push_back(z.spec->name + " discharge [m^3/s]");
+        if (z.spec->type == InflowType::Head) cols.push_back(z.spec->name + " level [m]");
+      }
+    // Its rows belong to the snapshots: when the checkpoint's state already has its snapshot
+    // (a run that ended there), that row is kept, as the snapshot is.
+    std::optional<std::int64_t> keep = resume;
+    if (resume && !ls.snapshots.empty() &&
+        std::abs(ls.snapshots.back().time - st.time) <= 1e-9 * std::max(s.output.interval, 1e-6))
+      keep = st.step;
+    mass_csv.emplace(out / "mass.csv", cols, keep);
+  }
+  const std::optional<ProbeSampler> level_sampler =
+      inflow && !inflow->level_probes().empty()
+          ? std::optional<ProbeSampler>(std::in_place, inflow->level_probes(), s.physics.kernel,
+                                        s.h(), s.dr)
+          : std::nullopt;
 
   RunSummary sum;
   const auto t0 = std::chrono::steady_clock::now();
@@ -368,6 +441,23 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
                               s.output.fields);
     }
     ls.snapshots.push_back({name, st.time, count, s.output.fields});
+    // The mass balance of the same state.
+    double mass = 0;
+    for (std::size_t i = 0; i < st.particles.size(); ++i)
+      if (st.particles.kind[i] == Kind::Fluid && !Inflow::is_buffer(st.particles, i) &&
+          !(dist && dist->is_ghost(i)))
+        mass += st.particles.mass[i];
+    if (dist) mass = [&] { std::vector<double> v{mass}; dist->sum(v); return v[0]; }();
+    std::vector<double> row{double(count_all(Count::Fluid)), double(st.counters.entered),
+                            double(st.counters.deleted_open), double(count_all(Count::Buffer)),
+                            mass, st.counters.entered_mass, st.counters.deleted_mass};
+    if (inflow)
+      for (const InflowZone& z : inflow->zones()) {
+        row.push_back(z.velocity);
+        row.push_back(z.discharge());
+        if (z.spec->type == InflowType::Head) row.push_back(z.measured);
+      }
+    if (mass_csv) mass_csv->add_row(st.step, st.time, row);
     if (rank == 0) io::write_xdmf_series(out / "particles.xmf", ls.snapshots);
     ++ls.next_output;
     ++sum.snapshots;
@@ -376,6 +466,7 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
     if (probes_csv) probes_csv->flush();
     if (forces_csv) forces_csv->flush();
     if (ppe_csv) ppe_csv->flush();
+    if (mass_csv) mass_csv->flush();
   };
   auto sample_probes = [&] {
     if (!dist) return sampler.sample(st.particles, scheme.grid());
@@ -388,6 +479,20 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
 
   for (;;) {
     scheme.prepare(st);
+    if (level_sampler) {
+      std::vector<double> levels;
+      {
+        if (!dist) {
+          levels = level_sampler->sample(st.particles, scheme.grid());
+        } else {
+          levels = level_sampler->partial(st.particles, scheme.grid(),
+                                          [&](const Vec3& p) { return dist->owns_point(p); });
+          dist->sum(levels);
+          levels = level_sampler->finish(levels);
+        }
+      }
+      inflow->measure(levels);
+    }
     if (st.time >= ls.next_output * s.output.interval - eps_t) write_snapshot();
     const bool probe_due = st.time >= ls.next_probe_time - eps_t;
     if (probe_due) {
@@ -408,7 +513,7 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
       info = scheme.advance(st);
     } catch (const GuardFailure& g) {
       flush_all();
-      write_checkpoint_now(ckpt_path, st, ls, s, dist);
+      write_checkpoint_now(ckpt_path, st, ls, s, dist, inflow);
       const std::string m = std::string(g.what()) + "; the last good state (step " +
                             std::to_string(st.step) + ") is in " + ckpt_path.string();
       if (dist) throw Collective<Error>(m);  // every rank agreed on the guard
@@ -425,14 +530,23 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
                                     double(info.ppe_rows), double(info.ppe_surface)};
       ppe_csv->add_row(step_n, time_n, row);
     }
-    if (info.deleted > 0) log.info("step ", step_n, ": ", info.deleted, " fluid particles left through open faces");
+    if (info.deleted > 0)
+      log.info("step ", step_n, ": ", info.deleted, " fluid particles left through ",
+               s.domain.outflows.empty() ? "open faces" : "outflow zones and open faces");
     particles_now -= info.deleted;  // over every rank (finish_step counts them all)
+    if (inflow) {
+      double mass_in = 0;
+      const std::int64_t before = inflow->created_particles();
+      st.counters.entered += inflow->after_step(st, info.dt, dist, mass_in);
+      st.counters.entered_mass += mass_in;
+      particles_now += inflow->created_particles() - before;
+    }
     particle_steps += static_cast<std::uint64_t>(particles_now);
     ++sum.steps;
 
     if (s.output.checkpoint_every > 0 && st.step % s.output.checkpoint_every == 0) {
       flush_all();
-      write_checkpoint_now(ckpt_path, st, ls, s, dist);
+      write_checkpoint_now(ckpt_path, st, ls, s, dist, inflow);
     }
     const auto now = std::chrono::steady_clock::now();
     const double since = std::chrono::duration<double>(now - last_progress).count();
@@ -457,13 +571,13 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
     }
   }
   flush_all();
-  write_checkpoint_now(ckpt_path, st, ls, s, dist);
+  write_checkpoint_now(ckpt_path, st, ls, s, dist, inflow);
 
   sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sum.last_step = st.step;
   sum.time = st.time;
-  sum.particles = static_cast<std::size_t>(count_all(false));
-  sum.fluid = static_cast<std::size_t>(count_all(true));
+  sum.particles = static_cast<std::size_t>(count_all(Count::All));
+  sum.fluid = static_cast<std::size_t>(count_all(Count::Fluid));
   sum.ranks = ranks;
   if (dist) {
     const auto& hs = dist->halo_stats();

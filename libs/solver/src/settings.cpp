@@ -259,6 +259,7 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
     p.z_max = cfg.where(k + ".z_max").empty() ? d.max.z() : cfg.real(k + ".z_max");
     s.probes.push_back(p);
   }
+  resolve_open_boundaries(cfg, s);
   return s;
 }
 

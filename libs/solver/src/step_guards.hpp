@@ -118,10 +118,14 @@ inline void check_fluid_inside(const Settings& s, const ParticleSet& ps, bool re
     throw InputError("sph-solve: the fluid set is empty: nothing to simulate");
 }
 
-/// The face policies for fluid particle i's new position x: returns true when it left through
-/// an open face (the caller deletes it); throws GuardFailure at a stop or wall face.
+/// The outflow zones and face policies for fluid particle i's new position x: returns true
+/// when it left through an outflow zone or an open face (the caller deletes it); throws
+/// GuardFailure at a stop or wall face.
 inline bool leaves_domain(const DomainSettings& dom, double dr, const ParticleSet& ps,
                           std::size_t i, const Vec3& x, std::int64_t step, double time) {
+  // An outflow zone takes a particle before any face policy sees it.
+  for (const OutflowSpec& o : dom.outflows)
+    if (o.takes(x)) return true;
   bool leaving = false;
   for (int f = 0; f < 6; ++f) {
     const int k = f / 2;
@@ -195,10 +199,13 @@ inline void sort_or_fail(spatial::CellGrid& grid, ParticleSet& ps, std::int64_t 
                        step, sorted.outside_ids.front());
 }
 
-/// The end of a committed step: the open-face deletions counted, the clock advanced by dt.
-inline void finish_step(SimState& st, StepInfo& info, std::size_t deleted, double dt) {
+/// The end of a committed step: the open-face and outflow deletions counted (with their mass), the clock advanced by dt.
+inline void finish_step(SimState& st, StepInfo& info, std::size_t deleted, double deleted_mass,
+                        double dt) {
   info.deleted += static_cast<std::int64_t>(deleted);
+  info.deleted_mass += deleted_mass;
   st.counters.deleted_open += static_cast<std::int64_t>(deleted);
+  st.counters.deleted_mass += deleted_mass;
   st.counters.constrained += info.constrained;
   if (st.step == 0 || st.dt_first == 0) st.dt_first = dt;
   st.dt = dt;

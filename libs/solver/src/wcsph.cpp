@@ -272,6 +272,9 @@ StepInfo Wcsph::advance(SimState& st) {
   const std::size_t n = ps.size();
   const double h = settings_.h();
   StepInfo info;
+  // Inflow buffer particles (solver/inflow.hpp) are fluid to their neighbours, but move
+  // rigidly with their prescribed velocity and keep their prescribed density.
+  const auto buffer = [&](std::size_t i) { return (ps.flags[i] & flag::kBuffer) != 0; };
 
   force_.assign(n, Vec3::Zero());
   visc_.assign(n, 0.0);
@@ -342,9 +345,10 @@ StepInfo Wcsph::advance(SimState& st) {
       if (ghost(i)) continue;
       vmax = std::max(vmax, visc_[i]);
       if (ps.kind[i] != Kind::Fluid) continue;
+      info.max_speed = std::max(info.max_speed, ps.velocity[i].norm());
+      if (buffer(i)) continue;  // prescribed: its one-sided support's force is not applied
       const Vec3 a = force_[i] / ps.mass[i] + ph.gravity;
       info.max_accel = std::max(info.max_accel, a.norm());
-      info.max_speed = std::max(info.max_speed, ps.velocity[i].norm());
     }
     if (dist_) {
       vmax = dist_->max(vmax);
@@ -358,7 +362,7 @@ StepInfo Wcsph::advance(SimState& st) {
     // u_{n+1} for the fluid; boundary particles keep theirs (zero).
     guarded([&] {
       for (std::size_t i = 0; i < n; ++i) {
-        if (ps.kind[i] != Kind::Fluid || ghost(i)) {
+        if (ps.kind[i] != Kind::Fluid || ghost(i) || buffer(i)) {
           u_new_[i] = ps.velocity[i];
           continue;
         }
@@ -401,10 +405,11 @@ StepInfo Wcsph::advance(SimState& st) {
   // The new density, and a fluid particle's displacement: symplectic dt u_{n+1}; Verlet
   // dt u_n + dt^2/2 a_n (Verlet's position update, DualSPHysics's too).
   const auto density_new = [&](std::size_t i) {
+    if (buffer(i)) return ps.density[i];  // prescribed by the inflow zone
     return euler ? ps.density[i] + dt * drho_[i] : st.density_prev[i] + (2 * dt) * drho_[i];
   };
   const auto displacement = [&](std::size_t i) -> Vec3 {
-    if (!verlet) return dt * u_new_[i];
+    if (!verlet || buffer(i)) return dt * u_new_[i];
     const Vec3 a = force_[i] / ps.mass[i] + ph.gravity;
     return dt * ps.velocity[i] + (0.5 * dt * dt) * a;
   };
@@ -421,7 +426,7 @@ StepInfo Wcsph::advance(SimState& st) {
           << " got the density " << rho << " kg/m^3 (NaN, Inf or not positive)";
         throw GuardFailure(o.str(), st.step, ps.id[i]);
       }
-      if (ps.kind[i] != Kind::Fluid) continue;
+      if (ps.kind[i] != Kind::Fluid || buffer(i)) continue;  // a buffer moves rigidly
       Vec3 x = ps.position[i] + displacement(i);
       if (ph.shifting && !shift_.empty()) x += shift_[i];
       if (detail::settle_position(settings_, ps, wall_slot_.data() + detail::kWallSlots * i, i, x,
@@ -444,7 +449,7 @@ StepInfo Wcsph::advance(SimState& st) {
       if (verlet) st.velocity_prev[i] = ps.velocity[i];
       ps.velocity[i] = u_new_[i];
       ps.position[i] += dx;
-      if (ph.shifting && !shift_.empty()) ps.position[i] += shift_[i];
+      if (ph.shifting && !shift_.empty() && !buffer(i)) ps.position[i] += shift_[i];
     } else if (verlet) {
       st.velocity_prev[i] = ps.velocity[i];
     }
@@ -452,11 +457,15 @@ StepInfo Wcsph::advance(SimState& st) {
     ps.density[i] = rho;
   }
   for (const auto& [i, x] : fix_) ps.position[i] = x;
+  double left_mass = 0;
+  for (std::size_t i : leaving_) left_mass += ps.mass[i];
   if (dist_) {
     // The ghosts go with the particles that left: the next prepare() exchanges anew.
     dist_->drop_ghosts(st, leaving_, keep_);
-    info.constrained = dist_->sum(info.constrained);
-    detail::finish_step(st, info, static_cast<std::size_t>(dist_->sum(static_cast<std::int64_t>(leaving_.size()))), dt);
+    std::vector<double> sums{info.constrained * 1.0, leaving_.size() * 1.0, left_mass};
+    dist_->sum(sums);
+    info.constrained = std::llround(sums[0]);
+    detail::finish_step(st, info, static_cast<std::size_t>(std::llround(sums[1])), sums[2], dt);
     return info;
   }
   if (!leaving_.empty()) {
@@ -468,7 +477,7 @@ StepInfo Wcsph::advance(SimState& st) {
       gather(st.velocity_prev, keep_, u_new_);
     }
   }
-  detail::finish_step(st, info, leaving_.size(), dt);
+  detail::finish_step(st, info, leaving_.size(), left_mass, dt);
   return info;
 }
 

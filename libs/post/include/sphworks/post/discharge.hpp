@@ -26,6 +26,7 @@
 #include "sphworks/core/particle_set.hpp"
 #include "sphworks/post/pressure_map.hpp"
 #include "sphworks/post/run_folder.hpp"
+#include "sphworks/io/point_list.hpp"
 
 #include <filesystem>
 #include <string>
@@ -43,10 +44,7 @@ struct Section {
   std::vector<Vec3> polygon;
 };
 
-/// Parses "x,y,z; x,y,z; ..." (spaces allowed; at least `min_points` points). `where` names
-/// the source for messages ("--polygon", "case.toml:12 post.section.weir.polygon"). InputError.
-std::vector<Vec3> parse_points(const std::string& text, const std::string& where,
-                               std::size_t min_points = 3);
+using io::parse_points;  // "x,y,z; x,y,z; ..." (io/point_list.hpp)
 
 /// Every [post.section.NAME] of the case, in file order.
 std::vector<Section> sections_from_case(const io::CaseConfig& cfg);

@@ -55,6 +55,7 @@ class Isph final : public Scheme {
   std::vector<Vec3> body_force_;
   std::vector<Vec3> force_, u_star_, u_new_, visc_acc_, shift_, void_, normal_, grad_;
   std::vector<double> div_, p_new_, x_, p_dir_;
+  bool has_buffer_ = false;  // an inflow buffer in the storage (Dirichlet rows of its own)
   std::vector<std::uint8_t> surface_;
   std::vector<std::int64_t> parent_, index_of_id_;
   std::vector<std::uint32_t> wall_slot_;

@@ -37,7 +37,8 @@ struct StepInfo {
   const char* dt_limit = "fixed";  ///< which limit of eq. 25 set dt
   double max_speed = 0;            ///< m/s, fluid, at t_n
   double max_accel = 0;            ///< m/s^2, fluid, at t_n
-  std::int64_t deleted = 0;        ///< fluid particles deleted at open faces by this step
+  std::int64_t deleted = 0;        ///< fluid particles deleted at open faces and outflows
+  double deleted_mass = 0;         ///< kg, their mass
   std::int64_t constrained = 0;    ///< fluid particles put back in front of a wall this step
   // ISPH: the pressure Poisson solve of the step.
   int ppe_iterations = -1;         ///< -1: no solve (WCSPH)

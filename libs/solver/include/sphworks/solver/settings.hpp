@@ -82,11 +82,45 @@ struct TimeSettings {
   double t_end = 1;
 };
 
+/// An outflow zone (docs/open-boundaries.md): fluid particles past a plane, or inside a box,
+/// are deleted and counted like those leaving through an open face.
+struct OutflowSpec {
+  std::string name;
+  bool box = false;
+  Vec3 point = Vec3::Zero(), normal = Vec3::Zero();  ///< plane: (x - point).normal > 0 leaves
+  Vec3 min = Vec3::Zero(), max = Vec3::Zero();       ///< box: inside leaves
+  bool takes(const Vec3& x) const {
+    if (!box) return (x - point).dot(normal) > 0;
+    return (x.array() >= min.array()).all() && (x.array() <= max.array()).all();
+  }
+};
+
+/// An inflow zone (docs/open-boundaries.md; the runtime is solver/inflow.hpp).
+enum class InflowType { Velocity, Head };
+struct InflowSpec {
+  std::string name;
+  std::string where;                  ///< "case.toml:12" of its polygon, for messages
+  InflowType type = InflowType::Velocity;
+  std::vector<Vec3> polygon;          ///< m; its winding's normal points into the domain
+  bool by_discharge = false;          ///< values are discharges (m^3/s), else velocities (m/s)
+  double value = 0;                   ///< when `series` is empty (head: the initial guess)
+  std::vector<std::array<double, 2>> series;  ///< (t [s], value), ascending t
+  int layers = 0;                     ///< 0: ceil(kernel support / dr)
+  bool has_level = false;
+  double level = 0;                   ///< m along -g: the buffer is hydrostatic below it
+  Vec3 level_probe = Vec3::Zero();    ///< head: foot of the scan that measures the level
+  double surface_area = 0;            ///< head: m^2; 0: the polygon's area
+  double response_time = 0.5;         ///< head: s
+  /// The prescribed value at time t: the series linear in between, held beyond its ends.
+  double value_at(double t) const;
+};
+
 struct DomainSettings {
   Vec3 min = Vec3::Zero(), max = Vec3::Zero();
   /// Per face: index 2k is -axis k, 2k+1 is +axis k.
   std::array<FacePolicy, 6> faces{};
   bool periodic(int axis) const { return faces[2 * axis] == FacePolicy::Periodic; }
+  std::vector<OutflowSpec> outflows;
 };
 
 struct OutputSettings {
@@ -108,9 +142,14 @@ struct Settings {
   DomainSettings domain;
   OutputSettings output;
   std::vector<ProbeSpec> probes;
+  std::vector<InflowSpec> inflows;
   int threads = 0;
   double h() const { return physics.alpha * dr; }
 };
+
+/// The [inflow.*] and [outflow.*] tables of the case into `s` (after the domain and dr are
+/// resolved); InputError naming the key for contradictions. Part of resolve_settings.
+void resolve_open_boundaries(const io::CaseConfig& cfg, Settings& s);
 
 /// "-x", "+x", ... for face index 0..5.
 const char* face_name(int face);

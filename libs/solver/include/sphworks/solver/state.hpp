@@ -10,7 +10,10 @@
 namespace sphworks::solver {
 
 struct RunCounters {
-  std::int64_t deleted_open = 0;  ///< fluid particles deleted at open faces, whole run
+  std::int64_t deleted_open = 0;  ///< fluid particles deleted at open faces and outflows, whole run
+  double deleted_mass = 0;        ///< kg, their mass
+  std::int64_t entered = 0;       ///< buffer particles that became fluid at inflows, whole run
+  double entered_mass = 0;        ///< kg, their mass
   std::int64_t shepard = 0;       ///< Shepard re-initialisations applied
   std::int64_t constrained = 0;   ///< fluid particles put back in front of a wall, whole run
 };
