@@ -9,7 +9,7 @@ target_link_libraries(sphworks_post
   PRIVATE sphworks::options OpenMP::OpenMP_CXX)
 
 # --- wall crossings, fluid count ---
-target_sources(sphworks_post PRIVATE src/wall_crossing.cpp)
+target_sources(sphworks_post PRIVATE src/wall_crossing.cpp src/fluid_balance.cpp)
 
 # --- the run folder: snapshots and their selection ---
 target_sources(sphworks_post PRIVATE src/run_folder.cpp)

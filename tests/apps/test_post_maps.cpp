@@ -217,8 +217,11 @@ TEST(SphPostMaps, DischargeFromTheCaseAndFromTheCommandLine) {
   std::string header;
   const auto rows = csv_rows(dir / "post/discharge_gate.csv", &header);
   EXPECT_EQ(header, "step,time [s],Q [m^3/s],wet area [m^2],mean velocity [m/s],Q fluid "
-                    "fraction [m^3/s]");
+                    "fraction [m^3/s],Q particles [m^3/s]");
   ASSERT_EQ(rows.size(), 2u);
+  // The particles' own flux needs a previous snapshot; these particles did not move.
+  EXPECT_EQ(rows[0][6], "nan");
+  EXPECT_EQ(rows[1][6], "0");
   const double wet = 0.14 * (0.2 - 0.06);
   EXPECT_EQ(rows[0][0], "0");
   EXPECT_EQ(rows[1][1], "0.05");

@@ -22,6 +22,7 @@ using sphworks::test::run_stage;
 namespace {
 
 const fs::path kCase = sphworks::test::source_dir() / "cases/inflow-channel/case.toml";
+const std::string kFull = " --set 'geometry.water.max=[1.1, 0.12, 0.06]'";
 
 // The first two stages into `dir`, with `sets` (" --set k=v ...").
 void prepare(const fs::path& dir, const std::string& sets = "") {
@@ -84,7 +85,8 @@ sphworks::test::CsvTable check_balance(const fs::path& dir) {
 TEST(SphSolveInflow, MassBalanceIsExactOnOneAndTwoRanks) {
   const auto one = sphworks::test::scratch_dir() / "one";
   const auto two = sphworks::test::scratch_dir() / "two";
-  const std::string sets = " --set solver.t_end=0.25 --set output.interval=0.05";
+  // The water over the whole channel at t = 0, so that some leaves within the short run.
+  const std::string sets = " --set solver.t_end=0.25 --set output.interval=0.05" + kFull;
   for (const auto& d : {one, two}) prepare(d, sets);
   const auto r1 = run(solve(0, one, sets));
   ASSERT_EQ(r1.exit_code, 0) << r1.output;
@@ -113,12 +115,38 @@ TEST(SphSolveInflow, MassBalanceIsExactOnOneAndTwoRanks) {
   }
   std::cout << "[ inflow ] largest distance 2 ranks vs 1: " << worst << " m\n";
   EXPECT_EQ(worst, 0.0);
+
+  // sph-post's independent check of the run folder: no wall crossed, every snapshot's fluid on
+  // the balance; then a snapshot with one fluid particle fewer fails it, naming the file.
+  const std::string post = quote(sphworks::test::app("sph-post")) + " check-walls --run ";
+  const auto ok = run(post + quote(two));
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("every fluid count on the balance"), std::string::npos) << ok.output;
+  auto snap = io::read_particle_file(two / "out/snap_000003.h5");
+  std::vector<std::size_t> keep;
+  bool dropped = false;
+  for (std::size_t i = 0; i < snap.particles.size(); ++i) {
+    if (!dropped && snap.particles.kind[i] == Kind::Fluid &&
+        !(snap.particles.flags[i] & flag::kBuffer)) {
+      dropped = true;
+      continue;
+    }
+    keep.push_back(i);
+  }
+  snap.particles.permute(keep);
+  const std::vector<std::string> fields{"id",       "kind",    "flags",   "position",
+                                        "velocity", "density", "pressure", "mass"};
+  io::write_particle_file(two / "out/snap_000003.h5", snap.particles, snap.meta, 4, fields);
+  const auto lost = run(post + quote(two));
+  EXPECT_EQ(lost.exit_code, 3) << lost.output;
+  EXPECT_NE(lost.output.find("snap_000003.h5: t = "), std::string::npos) << lost.output;
+  EXPECT_NE(lost.output.find("!= "), std::string::npos) << lost.output;
 }
 
 TEST(SphSolveInflow, RestartInTheMiddleOfTheInflowIsBitForBit) {
   const auto straight = sphworks::test::scratch_dir() / "straight";
   const auto halves = sphworks::test::scratch_dir() / "halves";
-  const std::string sets = " --set solver.t_end=1 --set output.interval=0.02";
+  const std::string sets = " --set solver.t_end=1 --set output.interval=0.02" + kFull;
   for (const auto& d : {straight, halves}) prepare(d, sets);
   // 120 steps: new layers are created and the buffer's front converts on both sides of 60.
   auto r = run(solve(0, straight, sets + " --until-step 120"));
@@ -161,7 +189,7 @@ TEST(SphSolveInflow, BadInflowInputIsOneLineAndExit2) {
   const std::vector<Bad> bad{
       {"--set inflow.inlet.discharge=0.01", {"inflow.inlet.velocity", "both given"}},
       // The polygon moved into the water: its buffer holds fluid particles.
-      {"--set 'inflow.inlet.polygon=\"0.5,0,0; 0.5,0.12,0; 0.5,0.12,0.06; 0.5,0,0.06\"'",
+      {"--set 'inflow.inlet.polygon=\"0.3,0,0; 0.3,0.12,0; 0.3,0.12,0.06; 0.3,0,0.06\"'",
        {"lies in the buffer of inflow.inlet"}},
       // At the domain's edge: no room for the buffer behind it.
       {"--set 'inflow.inlet.polygon=\"0.02,0,0; 0.02,0.12,0; 0.02,0.12,0.06; 0.02,0,0.06\"'",

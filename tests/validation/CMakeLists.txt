@@ -55,5 +55,11 @@ add_dependencies(test_validation_mpi_long sph-mesh2particles sph-wall sph-solve)
 # --- open boundaries: a steady channel fed by a velocity inlet (WCSPH, ISPH), a constant-head
 # reservoir over a weir (cases/inflow-channel, cases/weir) ---
 sphworks_test(test_validation_open_boundaries SOURCES test_open_boundaries.cpp
-  LIBS sphworks::io sphworks_hdf5 LABELS validation TIMEOUT 1200)
+  LIBS sphworks::io LABELS validation TIMEOUT 1200)
 add_dependencies(test_validation_open_boundaries sph-mesh2particles sph-wall sph-solve sph-post)
+# The broad-crested weir's discharge coefficient (cases/weir variant broad, ~15 min): `long`.
+sphworks_test(test_validation_open_boundaries_long SOURCES test_open_boundaries.cpp
+  LIBS sphworks::io LABELS long TIMEOUT 3600)
+target_compile_definitions(test_validation_open_boundaries_long PRIVATE
+                           SPHWORKS_OPEN_BOUNDARIES_LONG)
+add_dependencies(test_validation_open_boundaries_long sph-mesh2particles sph-wall sph-solve)

@@ -5,7 +5,6 @@
 //    with WCSPH and with ISPH;
 //  - a constant-head reservoir over a weir (cases/weir): the level stays within dr/2 of its
 //    target while the water leaves over the crest.
-#include "sphworks/io/particle_file.hpp"
 #include "csv_table.hpp"
 #include "test_support.hpp"
 
@@ -14,9 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
-#include <map>
-#include <utility>
-#include <vector>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -36,74 +32,43 @@ fs::path run_case(const std::string& name, const std::string& args) {
   return dir;
 }
 
-// The discharge through the plane x = x_s between consecutive snapshots, from the particles
-// that crossed it (by id; back-crossings subtract), each carrying its volume m / rho0: the
-// flux of the particles themselves, which no kernel smoothing blurs. sph-post discharge's
-// field integral needs the water deeper than the kernel support to see its full depth
-// (docs/post.md); this sheet is 3 particles deep. Returns (time, Q) at each interval's end.
-std::vector<std::pair<double, double>> particle_discharge(const fs::path& dir, double x_s,
-                                                          double rho0) {
-  std::vector<std::pair<double, double>> out;
-  std::map<std::uint64_t, double> before;
-  double t_before = 0;
-  for (int k = 0;; ++k) {
-    char name[32];
-    std::snprintf(name, sizeof name, "snap_%06d.h5", k);
-    if (!fs::exists(dir / "out" / name)) break;
-    const auto f = sphworks::io::read_particle_file(dir / "out" / name);
-    const auto& ps = f.particles;
-    std::map<std::uint64_t, double> now;
-    double volume = 0;
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      if (ps.kind[i] != sphworks::Kind::Fluid) continue;
-      now[ps.id[i]] = ps.position[i].x();
-      const auto it = before.find(ps.id[i]);
-      if (it == before.end()) continue;
-      if (it->second < x_s && ps.position[i].x() >= x_s) volume += ps.mass[i] / rho0;
-      if (it->second >= x_s && ps.position[i].x() < x_s) volume -= ps.mass[i] / rho0;
-    }
-    if (k > 0) out.emplace_back(f.meta.time, volume / (f.meta.time - t_before));
-    before = std::move(now);
-    t_before = f.meta.time;
-  }
-  return out;
-}
-
-void steady_channel(const std::string& args) {
+// The discharge through the section x = 0.8 m by sph-post discharge: its `Q particles` column,
+// the particles that crossed the section between consecutive snapshots (0.05 s apart) with
+// their volumes, is exact at any depth. Its field integral `Q` needs water deeper than the
+// kernel support to see the whole depth (docs/post.md "discharge"); this sheet is 3 particles
+// deep, so that column is printed for the record only.
+[[maybe_unused]] void steady_channel(const std::string& args) {
   const fs::path case_file = sphworks::test::source_dir() / "cases/inflow-channel/case.toml";
   const fs::path dir = run_case("inflow-channel", args);
-  const double Q = 1.0 * 0.06 * 0.12;  // velocity x the inlet's 18 lattice cells of dr^2
-  const auto q = particle_discharge(dir, 0.8, 1000);
-  double sum = 0;
-  int n = 0;
-  for (const auto& [t, v] : q)
-    if (t >= 1.0 - 1e-9) {
-      sum += v;
-      ++n;
-    }
-  ASSERT_GE(n, 10);
-  const double mean = sum / n;
-  // sph-post discharge on the same section, for the record (see particle_discharge).
   const auto r = run(quote(sphworks::test::app("sph-post")) + " discharge " + quote(dir) +
                      " --case " + quote(case_file));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto t = sphworks::test::read_csv_table(dir / "post/discharge_downstream.csv");
-  double field = 0;
-  int nf = 0;
+  const int time = t.column("time [s]"), qp = t.column("Q particles [m^3/s]"),
+            qf = t.column("Q [m^3/s]");
+  ASSERT_GE(time, 0);
+  ASSERT_GE(qp, 0);
+  ASSERT_GE(qf, 0);
+  const double Q = 1.0 * 0.06 * 0.12;  // velocity x the inlet's 18 lattice cells of dr^2
+  double sum = 0, field = 0;
+  int n = 0;
   for (const auto& row : t.rows)
-    if (row[t.column("time [s]")] >= 1.0 - 1e-9) {
-      field += row[t.column("Q [m^3/s]")];
-      ++nf;
+    if (row[time] >= 1.0 - 1e-9) {
+      sum += row[qp];
+      field += row[qf];
+      ++n;
     }
+  ASSERT_GE(n, 10);
+  const double mean = sum / n;
   std::cout << "[ channel ] " << args << ": mean Q through x = 0.8 m over t >= 1 s (" << n
             << " intervals of 0.05 s) " << mean << " m^3/s against the inflow's " << Q << " ("
-            << 100 * (mean / Q - 1) << " %); sph-post discharge's field integral "
-            << field / std::max(nf, 1) << " m^3/s\n";
+            << 100 * (mean / Q - 1) << " %); the field integral " << field / n << " m^3/s\n";
   EXPECT_NEAR(mean, Q, 0.03 * Q);
 }
 
 }  // namespace
 
+#ifndef SPHWORKS_OPEN_BOUNDARIES_LONG
 TEST(OpenBoundaries, SteadyChannelDischargeIsTheInflowWcsph) { steady_channel(""); }
 
 TEST(OpenBoundaries, SteadyChannelDischargeIsTheInflowIsph) { steady_channel("--variant isph"); }
@@ -142,3 +107,38 @@ TEST(OpenBoundaries, ConstantHeadKeepsTheReservoirLevel) {
   EXPECT_GT(m.rows.back()[left], 0);
   EXPECT_GT(qmean, 0);
 }
+
+#else
+// `long`: the broad-crested weir of cases/weir variant `broad` (crest 0.4 m long, 0.1 m wide,
+// head H = 0.06 m kept by the constant-head inlet): the discharge in the quasi-steady window
+// t >= 1.5 s (the inflow rate that holds the level equals the flow over the crest when the
+// reservoir's volume no longer changes) against the classic Q = C_d sqrt(g) b H^{3/2}, with
+// the ideal critical-flow value C_d = (2/3)^{3/2} = 0.544 (no losses, no approach velocity).
+// Measured broad-crested weirs with a square upstream edge give 0.85-0.95 of it (Bos 1976);
+// the test asks for the simulated C_d within 15 % of the ideal and prints the difference.
+TEST(OpenBoundariesLong, BroadCrestedWeirDischarge) {
+  const fs::path dir = run_case("weir", "--variant broad");
+  const auto m = sphworks::test::read_csv_table(dir / "out/mass.csv");
+  const int q = m.column("reservoir discharge [m^3/s]"), level = m.column("reservoir level [m]"),
+            fluid = m.column("fluid [-]");
+  ASSERT_GE(q, 0);
+  ASSERT_GE(level, 0);
+  double qs = 0, hs = 0, f0 = -1, f1 = 0;
+  int n = 0;
+  for (const auto& row : m.rows)
+    if (row[1] >= 1.5 - 1e-9) {
+      qs += row[q];
+      hs += row[level];
+      if (f0 < 0) f0 = row[fluid];
+      f1 = row[fluid];
+      ++n;
+    }
+  ASSERT_GE(n, 10);
+  const double Q = qs / n, H = hs / n - 0.12, b = 0.1, g = 9.81;
+  const double cd = Q / (std::sqrt(g) * b * std::pow(H, 1.5)), ideal = std::pow(2.0 / 3.0, 1.5);
+  std::cout << "[ broad weir ] t >= 1.5 s (" << n << " rows): Q = " << Q << " m^3/s, H = " << H
+            << " m, C_d = " << cd << " against the ideal " << ideal << " ("
+            << 100 * (cd / ideal - 1) << " %); fluid particles " << f0 << " -> " << f1 << "\n";
+  EXPECT_NEAR(cd, ideal, 0.15 * ideal);
+}
+#endif

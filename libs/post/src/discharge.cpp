@@ -164,6 +164,24 @@ Flux section_flux(const SectionGrid& sg, const ParticleSet& ps, sph::KernelName 
   return f;
 }
 
+double crossed_volume(const PlanePolygon& section,
+                      const std::unordered_map<std::uint64_t, Vec3>& before,
+                      const ParticleSet& now) {
+  double v = 0;
+  for (std::size_t i = 0; i < now.size(); ++i) {
+    if (now.kind[i] != Kind::Fluid) continue;
+    const auto it = before.find(now.id[i]);
+    if (it == before.end()) continue;
+    const double d0 = section.signed_distance(it->second), d1 = section.signed_distance(now.position[i]);
+    if ((d0 < 0) == (d1 < 0)) continue;
+    const Vec3 cut = it->second + (d0 / (d0 - d1)) * (now.position[i] - it->second);
+    if (!section.contains(cut)) continue;
+    const double volume = now.mass[i] / now.density[i];
+    v += d1 >= 0 ? volume : -volume;
+  }
+  return v;
+}
+
 namespace {
 
 std::string number(const char* format, double v) {
@@ -194,10 +212,12 @@ DischargeReport discharge(const fs::path& run_dir, const DischargeOptions& opt, 
                         {.velocity = true, .density = true, .fluid_mass = true,
                          .command = "discharge"});
   std::vector<SectionGrid> grids;
+  std::vector<PlanePolygon> planes;
   for (const auto& s : opt.sections) {
     std::vector<Vec3> local = s.polygon;
     for (auto& v : local) v -= frame;
     grids.push_back(section_grid(local, opt.spacing_dr * dr, "section '" + s.name + "'"));
+    planes.push_back(PlanePolygon::from(local));
     log.info("section '", s.name, "': area ", grids.back().area, " m^2, normal (",
              grids.back().normal.transpose(), "), ", grids.back().points.size(), " cells of ",
              grids.back().spacing, " m");
@@ -206,16 +226,28 @@ DischargeReport discharge(const fs::path& run_dir, const DischargeOptions& opt, 
   DischargeReport rep;
   rep.last_q.assign(opt.sections.size(), 0.0);
   const double h = opt.interpolation.alpha * dr;
+  // The previous snapshot's fluid positions, by id, for the particles' own flux.
+  std::unordered_map<std::uint64_t, Vec3> before;
+  double time_before = 0;
   for (std::size_t k = 0; k < snaps.size(); ++k) {
     const auto snap = reader.read(snaps[k].path);
+    const ParticleSet& ps = snap.file.particles;
+    const double time = snap.file.meta.time;
     for (std::size_t s = 0; s < grids.size(); ++s) {
-      const Flux f = section_flux(grids[s], snap.file.particles, opt.interpolation.kernel, h);
-      rows[s] += std::to_string(snap.file.meta.step) + "," +
-                 number("%.15g", snap.file.meta.time) + "," + number("%.10g", f.q) + "," +
-                 number("%.10g", f.wet_area) + "," + number("%.10g", f.mean_velocity()) + "," +
-                 number("%.10g", f.q_fraction) + "\n";
+      const Flux f = section_flux(grids[s], ps, opt.interpolation.kernel, h);
+      const double q_particles = k == 0 || !(time > time_before)
+                                     ? std::nan("")
+                                     : crossed_volume(planes[s], before, ps) / (time - time_before);
+      rows[s] += std::to_string(snap.file.meta.step) + "," + number("%.15g", time) + "," +
+                 number("%.10g", f.q) + "," + number("%.10g", f.wet_area) + "," +
+                 number("%.10g", f.mean_velocity()) + "," + number("%.10g", f.q_fraction) + "," +
+                 number("%.10g", q_particles) + "\n";
       rep.last_q[s] = f.q;
     }
+    before.clear();
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.kind[i] == Kind::Fluid) before[ps.id[i]] = ps.position[i];
+    time_before = time;
     log.info("t = ", snap.file.meta.time, " s: ", snaps[k].path.filename().string(), " (", k + 1,
              "/", snaps.size(), ")");
   }
@@ -225,7 +257,7 @@ DischargeReport discharge(const fs::path& run_dir, const DischargeOptions& opt, 
     {
       std::ofstream o(file.temp_path());
       o << "step,time [s],Q [m^3/s],wet area [m^2],mean velocity [m/s],Q fluid fraction "
-           "[m^3/s]\n"
+           "[m^3/s],Q particles [m^3/s]\n"
         << rows[s];
       if (!o) throw Error(csv.string() + ": cannot write");
     }

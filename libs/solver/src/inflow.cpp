@@ -3,6 +3,7 @@
 #include "sphworks/solver/inflow.hpp"
 
 #include "sphworks/core/error.hpp"
+#include "sphworks/core/plane_polygon.hpp"
 #include "sphworks/io/checkpoint_file.hpp"
 #include "sphworks/solver/distribution.hpp"
 #include "sphworks/sph/eos.hpp"
@@ -10,31 +11,12 @@
 #include "scheme_common.hpp"
 #include "step_guards.hpp"
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 namespace sphworks::solver {
-
-namespace {
-
-using Vec2 = Eigen::Vector2d;
-
-bool inside_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2 &a = poly[i], &b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      in = !in;
-  }
-  return in;
-}
-
-}  // namespace
 
 Inflow::Inflow(const Settings& settings, Vec3 lattice_origin) : settings_(settings) {
   const Vec3 gh = detail::hydrostatic_gravity(settings);
@@ -48,60 +30,56 @@ Inflow::Inflow(const Settings& settings, Vec3 lattice_origin) : settings_(settin
     const std::string key = "inflow." + spec.name + ".polygon";
     const std::string where = spec.where.empty() ? key : spec.where + " " + key;
     const auto& v = spec.polygon;
-    Vec3 area = Vec3::Zero();  // Newell: twice the vector area
-    for (std::size_t i = 0; i < v.size(); ++i) area += v[i].cross(v[(i + 1) % v.size()]);
-    z.polygon_area = 0.5 * area.norm();
-    if (!(z.polygon_area > 1e-12 * dr * dr))
+    PlanePolygon poly = PlanePolygon::from(v);
+    z.polygon_area = poly.area;
+    if (!(poly.area > 1e-12 * dr * dr))
       throw InputError(where + ": the polygon has no area; give its vertices in order around it");
-    z.normal = area.normalized();
+    z.normal = poly.normal;
     z.centre = v[0];
     double size = 0;
     for (const Vec3& p : v) size = std::max(size, (p - v[0]).norm());
     for (const Vec3& p : v)
-      if (std::abs((p - v[0]).dot(z.normal)) > 1e-6 * size)
+      if (std::abs(poly.signed_distance(p)) > 1e-6 * size)
         throw InputError(where + ": vertex " + detail::position_text(p) +
                          " is off the polygon's plane; an inlet is one plane polygon");
-    // In-plane axes: on an axis-aligned plane the lattice's own axes, so that the buffer's
-    // nodes continue the fluid's lattice (origin + (i + 1/2) dr).
+    // In-plane axes: on an axis-aligned plane the lattice's own axes, and the nodes counted
+    // from the lattice's origin, so that the buffer continues the fluid's lattice
+    // (origin + (i + 1/2) dr); otherwise from the first vertex along the first edge.
     int axis = -1;
     for (int k = 0; k < 3; ++k)
       if (std::abs(z.normal[k]) > 1 - 1e-12) axis = k;
     Vec3 base = v[0];
     if (axis >= 0) {
-      z.e1 = Vec3::Unit((axis + 1) % 3);
-      z.e2 = Vec3::Unit((axis + 2) % 3);
+      poly = PlanePolygon::from(v, Vec3::Unit((axis + 1) % 3));
       base = lattice_origin;
       base[axis] = v[0][axis];
-    } else {
-      z.e1 = (v[1] - v[0] - (v[1] - v[0]).dot(z.normal) * z.normal).normalized();
-      z.e2 = z.normal.cross(z.e1);
     }
-    std::vector<Vec2> poly;
+    z.e1 = poly.e1;
+    z.e2 = poly.e2;
+    const PlanePolygon::Vec2 b = PlanePolygon::in_plane(poly, base);  // base about v[0]
     double lo1 = std::numeric_limits<double>::infinity(), hi1 = -lo1, lo2 = lo1, hi2 = -lo1;
-    for (const Vec3& p : v) {
-      poly.emplace_back((p - base).dot(z.e1), (p - base).dot(z.e2));
-      lo1 = std::min(lo1, poly.back().x());
-      hi1 = std::max(hi1, poly.back().x());
-      lo2 = std::min(lo2, poly.back().y());
-      hi2 = std::max(hi2, poly.back().y());
+    for (const auto& q : poly.outline) {
+      lo1 = std::min(lo1, q.x() - b.x());
+      hi1 = std::max(hi1, q.x() - b.x());
+      lo2 = std::min(lo2, q.y() - b.y());
+      hi2 = std::max(hi2, q.y() - b.y());
     }
     const auto i0 = static_cast<long>(std::floor(lo1 / dr)), i1 = static_cast<long>(std::ceil(hi1 / dr));
     const auto j0 = static_cast<long>(std::floor(lo2 / dr)), j1 = static_cast<long>(std::ceil(hi2 / dr));
+    // The nodes' extent along e1, e2 about the centre (v[0]), for zone_of().
     z.lo1 = z.lo2 = std::numeric_limits<double>::infinity();
     z.hi1 = z.hi2 = -z.lo1;
     for (long j = j0; j <= j1; ++j)
       for (long i = i0; i <= i1; ++i) {
-        const Vec2 q((i + 0.5) * dr, (j + 0.5) * dr);
-        if (!inside_polygon(poly, q)) continue;
-        z.points.push_back(base + q.x() * z.e1 + q.y() * z.e2);
+        const PlanePolygon::Vec2 node((i + 0.5) * dr, (j + 0.5) * dr);  // about base
+        const PlanePolygon::Vec2 q = b + node;                          // about v[0]
+        if (!poly.contains(q)) continue;
+        z.points.push_back(base + node.x() * z.e1 + node.y() * z.e2);
         z.lo1 = std::min(z.lo1, q.x());
         z.hi1 = std::max(z.hi1, q.x());
         z.lo2 = std::min(z.lo2, q.y());
         z.hi2 = std::max(z.hi2, q.y());
       }
-    // The zone's lateral extent in coordinates relative to the centre.
-    const double s1 = (base - z.centre).dot(z.e1), s2 = (base - z.centre).dot(z.e2);
-    z.lo1 += s1, z.hi1 += s1, z.lo2 += s2, z.hi2 += s2;
     if (z.points.empty())
       throw InputError(where + ": the polygon holds no lattice node (spacing " +
                        std::to_string(dr) + " m); make it at least one spacing wide each way");

@@ -81,6 +81,12 @@ void resolve_open_boundaries(const io::CaseConfig& cfg, Settings& s) {
       if (set(k + "surface_area")) z.surface_area = cfg.real(k + "surface_area");
       z.response_time = cfg.real(k + "response_time");
     }
+    // Water that flows back through the inlet (a head zone whose rate fell to 0, a slow inlet
+    // under a rising tailwater) leaves there and is counted: the buffer is no wall.
+    OutflowSpec back;
+    back.name = "inflow." + name + " (back through the inlet)";
+    back.inlet = PlanePolygon::from(z.polygon);
+    s.domain.outflows.push_back(back);
     s.inflows.push_back(std::move(z));
   }
   for (const std::string& name : cfg.instances("outflow")) {

@@ -359,7 +359,7 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
                                                       " s");
   for (const OutflowSpec& o : s.domain.outflows)
     log.info("outflow ", o.name, ": fluid deleted ",
-             o.box ? "inside a box" : "past a plane", "");
+             o.inlet ? "behind the inlet polygon" : o.box ? "inside a box" : "past a plane");
   log.info(describe(s));
 
   const std::int64_t nall = count_all(Count::All), nfluid = count_all(Count::Fluid),

@@ -11,6 +11,7 @@
 #include <numeric>
 
 using namespace sphworks;
+using sphworks::post::crossed_volume;
 
 namespace {
 
@@ -117,4 +118,33 @@ TEST(DischargeAcceptance, SectionHalfOutOfTheWater) {
   EXPECT_NEAR(f.q, exact, 0.02 * exact);
   EXPECT_NEAR(f.wet_area, width * (depth - z0), 0.02 * width * (depth - z0));
   EXPECT_NEAR(f.mean_velocity(), 2.0, 1e-9);  // Shepard: the velocity up to the surface
+}
+
+// The particles' own flux: particles that crossed a 1 x 1 m square at x = 0 between two states,
+// by id, signed by direction; paths that cut the plane outside the square, particles that did
+// not cross, and particles without a previous position do not count.
+TEST(DischargeAcceptance, CrossedVolumeCountsParticlesThroughThePolygon) {
+  const PlanePolygon sq = PlanePolygon::from({Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(0, 1, 1),
+                                              Vec3(0, 0, 1)});  // normal +x
+  ASSERT_NEAR(sq.normal.x(), 1, 1e-15);
+  std::unordered_map<std::uint64_t, Vec3> before{{1, Vec3(-0.1, 0.5, 0.5)},
+                                                 {2, Vec3(-0.1, 0.2, 0.9)},
+                                                 {3, Vec3(0.1, 0.5, 0.5)},   // goes back
+                                                 {4, Vec3(-0.1, 1.5, 0.5)},  // outside
+                                                 {5, Vec3(-0.3, 0.5, 0.5)},  // stays upstream
+                                                 {6, Vec3(-0.1, 0.9, 0.5)}};
+  ParticleSet now;
+  now.resize(7);
+  const std::vector<Vec3> x{Vec3(0.1, 0.5, 0.5), Vec3(0.05, 0.2, 0.9), Vec3(-0.1, 0.5, 0.5),
+                            Vec3(0.1, 1.5, 0.5), Vec3(-0.1, 0.5, 0.5), Vec3(0.1, 1.3, 0.5),
+                            Vec3(0.1, 0.5, 0.5)};
+  for (std::size_t i = 0; i < 7; ++i) {
+    now.id[i] = i + 1;  // id 7 is new: no previous position
+    now.kind[i] = Kind::Fluid;
+    now.position[i] = x[i];
+    now.mass[i] = 2.0;
+    now.density[i] = 1000;
+  }
+  // 1 and 2 cross forwards, 3 backwards; 6 cuts the plane at y = 1.1, outside the square.
+  EXPECT_NEAR(crossed_volume(sq, before, now), (2 - 1) * 2.0 / 1000, 1e-15);
 }

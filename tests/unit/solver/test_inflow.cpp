@@ -132,9 +132,15 @@ TEST(Inflow, Refusals) {
                InputError);
   const Settings ok = channel({"inflow.in.velocity=1", "outflow.o.point=[0.9, 0, 0]",
                                "outflow.o.normal=[2, 0, 0]"});
-  ASSERT_EQ(ok.domain.outflows.size(), 1u);
-  EXPECT_TRUE(ok.domain.outflows[0].takes(Vec3(0.95, 0, 0)));
-  EXPECT_FALSE(ok.domain.outflows[0].takes(Vec3(0.85, 0, 0)));
+  // The case's outflow, after the inlet's own back door (fluid flowing back through it).
+  ASSERT_EQ(ok.domain.outflows.size(), 2u);
+  const OutflowSpec& back = ok.domain.outflows[0];
+  EXPECT_TRUE(back.inlet.has_value());
+  EXPECT_TRUE(back.takes(Vec3(0.09, 0.05, 0.03)));   // behind the polygon
+  EXPECT_FALSE(back.takes(Vec3(0.11, 0.05, 0.03)));  // in front
+  EXPECT_FALSE(back.takes(Vec3(0.09, 0.05, 0.08)));  // behind the plane, above the polygon
+  EXPECT_TRUE(ok.domain.outflows[1].takes(Vec3(0.95, 0, 0)));
+  EXPECT_FALSE(ok.domain.outflows[1].takes(Vec3(0.85, 0, 0)));
   // A buffer that does not fit in the domain, a polygon without lattice nodes.
   EXPECT_THROW(Inflow(channel({"inflow.in.velocity=1",
                                "inflow.in.polygon=\"0.02,0,0; 0.02,0.12,0; 0.02,0.12,0.06\""}),

@@ -24,11 +24,14 @@
 // to the walls counts the water up to the walls.
 #include "sphworks/core/log.hpp"
 #include "sphworks/core/particle_set.hpp"
+#include "sphworks/core/plane_polygon.hpp"
 #include "sphworks/post/pressure_map.hpp"
 #include "sphworks/post/run_folder.hpp"
 #include "sphworks/io/point_list.hpp"
 
+#include <cstdint>
 #include <filesystem>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -75,6 +78,16 @@ struct Flux {
 Flux section_flux(const SectionGrid& grid, const ParticleSet& particles, sph::KernelName kernel,
                   double h);
 
+/// The fluid volume that crossed a plane polygon between two states of the particles: each
+/// fluid particle of `now` whose position in `before` (by id) lies on the other side of the
+/// plane, and whose straight path cuts the plane inside the polygon, counts its volume m / rho,
+/// + when it went along the normal, - against it. Particles born or deleted in between do not
+/// count. This is the particles' own flux, exact at any depth; the field integral of
+/// section_flux needs water deeper than the kernel support (docs/post.md "discharge").
+double crossed_volume(const PlanePolygon& section,
+                      const std::unordered_map<std::uint64_t, Vec3>& before,
+                      const ParticleSet& now);
+
 struct DischargeOptions {
   SnapshotSelection selection;
   std::filesystem::path out_dir;   ///< default RUN/post
@@ -90,8 +103,9 @@ struct DischargeReport {
 };
 
 /// The command: one OUT/discharge_<NAME>.csv per section, columns
-/// `step,time [s],Q [m^3/s],wet area [m^2],mean velocity [m/s],Q fluid fraction [m^3/s]`, one
-/// row per snapshot.
+/// `step,time [s],Q [m^3/s],wet area [m^2],mean velocity [m/s],Q fluid fraction [m^3/s],
+/// Q particles [m^3/s]`, one row per snapshot; the last is crossed_volume since the previous
+/// selected snapshot over the time between them (nan in the first row).
 DischargeReport discharge(const std::filesystem::path& run_dir, const DischargeOptions& options,
                           Log& log);
 

@@ -2,10 +2,12 @@
 // Everything sph-solve needs to know about a run, resolved once from the case file and its
 // preset (docs/wcsph.md "Presets"; the keys are in the parameter table, docs/case-file.md).
 #include "sphworks/core/particle_set.hpp"
+#include "sphworks/core/plane_polygon.hpp"
 #include "sphworks/solver/probes.hpp"
 #include "sphworks/sph/kernels.hpp"
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,7 +91,11 @@ struct OutflowSpec {
   bool box = false;
   Vec3 point = Vec3::Zero(), normal = Vec3::Zero();  ///< plane: (x - point).normal > 0 leaves
   Vec3 min = Vec3::Zero(), max = Vec3::Zero();       ///< box: inside leaves
+  /// The back of an inflow zone (made by resolve_open_boundaries, not by the case): fluid that
+  /// flows back through the inlet polygon (against its normal, inside its outline) leaves there.
+  std::optional<PlanePolygon> inlet;
   bool takes(const Vec3& x) const {
+    if (inlet) return inlet->signed_distance(x) < 0 && inlet->contains(x);
     if (!box) return (x - point).dot(normal) > 0;
     return (x.array() >= min.array()).all() && (x.array() <= max.array()).all();
   }
