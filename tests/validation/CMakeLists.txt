@@ -57,7 +57,7 @@ add_dependencies(test_validation_mpi_long sph-mesh2particles sph-wall sph-solve)
 sphworks_test(test_validation_open_boundaries SOURCES test_open_boundaries.cpp
   LIBS sphworks::io LABELS validation TIMEOUT 1200)
 add_dependencies(test_validation_open_boundaries sph-mesh2particles sph-wall sph-solve sph-post)
-# The broad-crested weir's discharge coefficient (cases/weir variant broad, ~15 min): `long`.
+# The broad-crested weir's discharge coefficient (cases/weir variant broad, > 30 min): `long`.
 sphworks_test(test_validation_open_boundaries_long SOURCES test_open_boundaries.cpp
   LIBS sphworks::io LABELS long TIMEOUT 3600)
 target_compile_definitions(test_validation_open_boundaries_long PRIVATE
