@@ -202,16 +202,18 @@ void Inflow::create_initial(SimState& st, const Distribution* dist) {
   }
 }
 
-void Inflow::settle_initial(SimState& st) const {
+void Inflow::prescribe_buffers(SimState& st, bool set_mass) const {
   ParticleSet& ps = st.particles;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (!is_buffer(ps, i)) continue;
     const int k = zone_of(ps.position[i]);
     if (k < 0) continue;
     prescribe(zones_[k], st, ps, i);
-    ps.mass[i] = ps.density[i] * ps.volume[i];
+    if (set_mass) ps.mass[i] = ps.density[i] * ps.volume[i];
   }
 }
+
+void Inflow::settle_initial(SimState& st) const { prescribe_buffers(st, true); }
 
 void Inflow::measure(const std::vector<double>& levels) {
   std::size_t probe = 0;
@@ -242,7 +244,6 @@ std::int64_t Inflow::after_step(SimState& st, double dt, const Distribution* dis
                                 double& entered_mass) {
   ParticleSet& ps = st.particles;
   const double dr = settings_.dr;
-  std::int64_t entered = 0;
   entered_mass = 0;
   std::vector<std::int64_t> per_zone(zones_.size(), 0);
   for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -253,7 +254,6 @@ std::int64_t Inflow::after_step(SimState& st, double dt, const Distribution* dis
     if ((ps.position[i] - z.centre).dot(z.normal) < 0) continue;
     ps.flags[i] &= static_cast<std::uint8_t>(~flag::kBuffer);
     ++per_zone[k];
-    ++entered;
     entered_mass += ps.mass[i];
   }
   const bool verlet = !st.density_prev.empty() && st.density_prev.size() == ps.size();
@@ -273,11 +273,7 @@ std::int64_t Inflow::after_step(SimState& st, double dt, const Distribution* dis
   // moved): what the next prepare() sees, so a restart from a checkpoint written after this
   // resumes the same state.
   update_rates(st.time + dt, dt);
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (!is_buffer(ps, i)) continue;
-    const int k = zone_of(ps.position[i]);
-    if (k >= 0) prescribe(zones_[k], st, ps, i);
-  }
+  prescribe_buffers(st, false);
   if (verlet)
     for (std::size_t i : added) {
       st.density_prev.push_back(ps.density[i]);
@@ -289,10 +285,12 @@ std::int64_t Inflow::after_step(SimState& st, double dt, const Distribution* dis
     dist->sum(sums);
     for (std::size_t k = 0; k < zones_.size(); ++k) per_zone[k] = std::llround(sums[k]);
     entered_mass = sums.back();
-    entered = 0;
-    for (std::int64_t c : per_zone) entered += c;
   }
-  for (std::size_t k = 0; k < zones_.size(); ++k) zones_[k].entered += per_zone[k];
+  std::int64_t entered = 0;  // over every rank
+  for (std::size_t k = 0; k < zones_.size(); ++k) {
+    zones_[k].entered += per_zone[k];
+    entered += per_zone[k];
+  }
   return entered;
 }
 

@@ -441,16 +441,19 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
                               s.output.fields);
     }
     ls.snapshots.push_back({name, st.time, count, s.output.fields});
-    // The mass balance of the same state.
-    double mass = 0;
-    for (std::size_t i = 0; i < st.particles.size(); ++i)
-      if (st.particles.kind[i] == Kind::Fluid && !Inflow::is_buffer(st.particles, i) &&
-          !(dist && dist->is_ghost(i)))
-        mass += st.particles.mass[i];
-    if (dist) mass = [&] { std::vector<double> v{mass}; dist->sum(v); return v[0]; }();
-    std::vector<double> row{double(count_all(Count::Fluid)), double(st.counters.entered),
-                            double(st.counters.deleted_open), double(count_all(Count::Buffer)),
-                            mass, st.counters.entered_mass, st.counters.deleted_mass};
+    // The mass balance of the same state: fluid and buffer counts and the fluid's mass over
+    // the owned particles, in one pass and one reduction.
+    std::vector<double> inside{0, 0, 0};  // fluid [-], buffer [-], fluid [kg]
+    for (std::size_t i = 0; i < st.particles.size(); ++i) {
+      if (st.particles.kind[i] != Kind::Fluid || (dist && dist->is_ghost(i))) continue;
+      const bool buffer = Inflow::is_buffer(st.particles, i);
+      inside[buffer ? 1 : 0] += 1;
+      if (!buffer) inside[2] += st.particles.mass[i];
+    }
+    if (dist) dist->sum(inside);
+    std::vector<double> row{inside[0], double(st.counters.entered),
+                            double(st.counters.deleted_open), inside[1],
+                            inside[2], st.counters.entered_mass, st.counters.deleted_mass};
     if (inflow)
       for (const InflowZone& z : inflow->zones()) {
         row.push_back(z.velocity);
@@ -468,35 +471,23 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
     if (ppe_csv) ppe_csv->flush();
     if (mass_csv) mass_csv->flush();
   };
-  auto sample_probes = [&] {
-    if (!dist) return sampler.sample(st.particles, scheme.grid());
-    std::vector<double> part = sampler.partial(
+  // Across ranks each point is evaluated by its owner and the parts summed (exact).
+  auto sample_with = [&](const ProbeSampler& probes) {
+    if (!dist) return probes.sample(st.particles, scheme.grid());
+    std::vector<double> part = probes.partial(
         st.particles, scheme.grid(), [&](const Vec3& p) { return dist->owns_point(p); });
     dist->sum(part);
-    return sampler.finish(part);
+    return probes.finish(part);
   };
   std::int64_t particles_now = nall;
 
   for (;;) {
     scheme.prepare(st);
-    if (level_sampler) {
-      std::vector<double> levels;
-      {
-        if (!dist) {
-          levels = level_sampler->sample(st.particles, scheme.grid());
-        } else {
-          levels = level_sampler->partial(st.particles, scheme.grid(),
-                                          [&](const Vec3& p) { return dist->owns_point(p); });
-          dist->sum(levels);
-          levels = level_sampler->finish(levels);
-        }
-      }
-      inflow->measure(levels);
-    }
+    if (level_sampler) inflow->measure(sample_with(*level_sampler));
     if (st.time >= ls.next_output * s.output.interval - eps_t) write_snapshot();
     const bool probe_due = st.time >= ls.next_probe_time - eps_t;
     if (probe_due) {
-      const std::vector<double> row = sample_probes();
+      const std::vector<double> row = sample_with(sampler);
       if (probes_csv) probes_csv->add_row(st.step, st.time, row);
       ls.next_probe_time = s.output.probe_interval > 0
                                ? (std::floor(st.time / s.output.probe_interval + 1e-9) + 1) *

@@ -113,6 +113,8 @@ class Inflow {
   void add_layer(InflowZone& z, SimState& st, const Distribution* dist, double offset,
                  std::uint64_t first_id, std::vector<std::size_t>* added) const;
   void prescribe(const InflowZone& z, const SimState& st, ParticleSet& ps, std::size_t i) const;
+  // prescribe() for every buffer particle of the storage; masses from it when set_mass.
+  void prescribe_buffers(SimState& st, bool set_mass) const;
   double rate_velocity(const InflowZone& z, double t) const;
   void update_rates(double t, double dt);
 
