@@ -20,6 +20,9 @@ find_package(assimp REQUIRED)
 find_package(GDAL REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# sph-run: its manifest (JSON) and the SHA-256 of the inputs it records.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 # gmsh ships no CMake package in Debian: library and header by hand.
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
@@ -28,6 +31,10 @@ add_library(sphworks_gmsh INTERFACE)
 target_include_directories(sphworks_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
 target_link_libraries(sphworks_gmsh INTERFACE ${GMSH_LIBRARY})
 
+# Versions of the libraries without a CMake package, for the run manifests (core/version).
+file(STRINGS ${GMSH_INCLUDE_DIR}/gmsh.h _gmsh_version REGEX "define GMSH_API_VERSION \"")
+string(REGEX REPLACE ".*\"(.*)\".*" "\\1" SPHWORKS_GMSH_VERSION "${_gmsh_version}")
+
 # hypre: Debian's libhypre-dev (openmpi, 32-bit global row numbers, no OpenMP) ships no CMake
 # package: library and header by hand. The ISPH pressure Poisson solve (solver/ppe_solver).
 find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre REQUIRED)
@@ -35,6 +42,8 @@ find_library(HYPRE_LIBRARY HYPRE REQUIRED)
 add_library(sphworks_hypre INTERFACE)
 target_include_directories(sphworks_hypre SYSTEM INTERFACE ${HYPRE_INCLUDE_DIR})
 target_link_libraries(sphworks_hypre INTERFACE ${HYPRE_LIBRARY} MPI::MPI_C)
+file(STRINGS ${HYPRE_INCLUDE_DIR}/HYPRE_config.h _hypre_version REGEX "define HYPRE_RELEASE_VERSION ")
+string(REGEX REPLACE ".*\"(.*)\".*" "\\1" SPHWORKS_HYPRE_VERSION "${_hypre_version}")
 
 # VTK: only the modules that sphworks uses (writers and readers of the XML formats).
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage FiltersCore)

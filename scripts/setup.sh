@@ -36,6 +36,7 @@ packages=(
   libeigen3-dev libtomlplusplus-dev libcli11-dev libgtest-dev
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libassimp-dev libgmsh-dev libgdal-dev libvtk9-dev libhypre-dev
+  nlohmann-json3-dev libssl-dev
   gnuplot-nox
 )
 

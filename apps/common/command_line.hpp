@@ -24,6 +24,13 @@ inline void add_common_flags(CLI::App& app, CommonFlags& f) {
   app.add_flag("--version", f.version, "print the version and exit");
 }
 
+/// `--record FILE`: after a successful run, the stage writes the case keys it read, with their
+/// values, to FILE (io::write_key_record). sph-run compares them on its next run to decide
+/// whether the stage must run again (docs/sph-run.md).
+inline void add_record_option(CLI::App& app, std::string& record) {
+  app.add_option("--record", record, "write the case keys this stage read to FILE (for sph-run)");
+}
+
 /// Parses; returns an exit code when the program should stop now (help, version, bad usage).
 inline std::optional<int> parse_command_line(CLI::App& app, const CommonFlags& f, int argc,
                                              char** argv) {
@@ -43,14 +50,10 @@ inline std::optional<int> parse_command_line(CLI::App& app, const CommonFlags& f
   return std::nullopt;
 }
 
-/// The run folder of a case: `given` when not empty, else runs/<case.name, or the case file's
-/// folder name>/<variant, or "default">, relative to the working directory.
+/// The run folder of a case: `given` when not empty, else io::default_run_dir.
 inline std::filesystem::path run_dir_of(const io::CaseConfig& config, const std::string& variant,
                                         const std::filesystem::path& given) {
-  if (!given.empty()) return given;
-  std::string name = config.string("case.name");
-  if (name.empty()) name = config.file().parent_path().filename().string();
-  return std::filesystem::path("runs") / name / (variant.empty() ? "default" : variant);
+  return given.empty() ? io::default_run_dir(config, variant) : given;
 }
 
 }  // namespace sphworks::apps

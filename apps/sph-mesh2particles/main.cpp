@@ -64,7 +64,7 @@ int run(int argc, char** argv) {
       "surfaces.vtp for ParaView. Case keys: --help-case, or docs/case-file.md.\n"
       "Exit codes: 0 success, 2 bad usage or input, 1 runtime failure.",
       "sph-mesh2particles"};
-  std::string case_file, variant, out_dir, fill_file, out_file, info_file;
+  std::string case_file, variant, out_dir, fill_file, out_file, info_file, record;
   std::vector<std::string> sets;
   double dr = 0, scale = 1, weld = 0, clearance = 0.25;
   bool help_case = false;
@@ -81,6 +81,7 @@ int run(int argc, char** argv) {
                  "clearance from the surface in multiples of dr (with --fill, default 0.25)");
   app.add_option("--info", info_file, "summarise a particle or surface file (.h5) and exit");
   app.add_flag("--help-case", help_case, "list every case-file key and exit");
+  apps::add_record_option(app, record);
   apps::CommonFlags common;
   apps::add_common_flags(app, common);
   if (const auto done = apps::parse_command_line(app, common, argc, argv)) return *done;
@@ -132,6 +133,7 @@ int run(int argc, char** argv) {
   log.info(geometry::summary_text(result));
   log.info("wrote ", out.fluid_h5.string(), " and ", out.surfaces_h5.string(),
            config.boolean("output.vtk") ? " (+ .vtu/.vtp for ParaView)" : "");
+  if (!record.empty()) io::write_key_record(config, record);
   return kExitOk;
 }
 

@@ -36,7 +36,7 @@ int run(int argc, char** argv) {
       "NaN, a particle through a wall, a collapsing time step; the last good state is then in\n"
       "DIR/out/checkpoint.h5).",
       "sph-solve"};
-  std::string case_file, variant, run_dir;
+  std::string case_file, variant, run_dir, record;
   std::vector<std::string> sets;
   bool restart = false, overwrite = false, help_case = false;
   std::int64_t until_step = 0;
@@ -49,6 +49,7 @@ int run(int argc, char** argv) {
   app.add_option("--until-step", until_step, "stop after this step (total count), then checkpoint")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--help-case", help_case, "print every case-file key and exit");
+  apps::add_record_option(app, record);
   apps::CommonFlags common;
   apps::add_common_flags(app, common);
   if (const auto done = apps::parse_command_line(app, common, argc, argv)) return *done;
@@ -86,6 +87,7 @@ int run(int argc, char** argv) {
   if (r.peak_memory_bytes > 0)
     log.info("peak memory of the run ", r.peak_memory_bytes / 1048576.0, " MiB = ",
              r.peak_memory_bytes / static_cast<double>(r.particles), " bytes per particle");
+  if (!record.empty() && rank == 0) io::write_key_record(config, record);
   return kExitOk;
 }
 

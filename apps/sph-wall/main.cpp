@@ -33,7 +33,7 @@ int run(int argc, char** argv) {
       "any mesh, CAD or DEM file sph-mesh2particles reads, or a surfaces.h5. S in metres.\n"
       "Exit codes: 0 success, 2 bad usage or input, 1 runtime failure.",
       "sph-wall"};
-  std::string case_file, variant, run_dir, surface, out_file, side;
+  std::string case_file, variant, run_dir, surface, out_file, side, record;
   std::vector<std::string> sets;
   double dr = 0, spacing = 0, scale = 1, weld = 0;
   int layers = 3;
@@ -51,6 +51,7 @@ int run(int argc, char** argv) {
   app.add_option("--weld", weld, "weld vertices closer than TOL m (with --surface)");
   app.add_option("--out", out_file, "output file (with --surface), e.g. walls.h5");
   app.add_flag("--no-vtk", no_vtk, "do not write the .vtu file");
+  apps::add_record_option(app, record);
   apps::CommonFlags common;
   apps::add_common_flags(app, common);
   if (const auto done = apps::parse_command_line(app, common, argc, argv)) return *done;
@@ -60,6 +61,7 @@ int run(int argc, char** argv) {
   fs::path out, vtu;
   bool vtk = !no_vtk;
   int compression = 4;
+  std::optional<io::CaseConfig> case_config;  // with a case: what --record writes
   if (*surf) {
     if (!case_file.empty())
       throw InputError("sph-wall: give either a case file or --surface, not both");
@@ -86,7 +88,7 @@ int run(int argc, char** argv) {
     if (case_file.empty())
       throw InputError("sph-wall: no case file given; usage: sph-wall CASE.toml, or "
                        "--surface FILE --dr D --layers N --out OUT.h5 (see --help)");
-    const auto config = io::CaseConfig::load(case_file, variant, sets);
+    const auto& config = case_config.emplace(io::CaseConfig::load(case_file, variant, sets));
     const fs::path dir = apps::run_dir_of(config, variant, run_dir);
     const fs::path surfaces = dir / "surfaces.h5", fluid = dir / "fluid.h5";
     for (const auto& f : {surfaces, fluid})
@@ -109,6 +111,10 @@ int run(int argc, char** argv) {
   if (vtk) io::write_particles_vtu(vtu, result.walls.particles, result.walls.meta);
   log.info(geometry::wall_summary_text(result, input.surfaces));
   log.info("wrote ", out.string(), vtk ? " (+ " + vtu.filename().string() + " for ParaView)" : "");
+  if (!record.empty()) {
+    if (!case_config) throw InputError("sph-wall: --record needs a case file");
+    io::write_key_record(*case_config, record);
+  }
   return kExitOk;
 }
 

@@ -41,3 +41,9 @@ sphworks_test(test_app_solve_inflow SOURCES test_solve_inflow.cpp LIBS sphworks:
               LABELS apps TIMEOUT 900)
 target_compile_definitions(test_app_solve_inflow PRIVATE SPHWORKS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(test_app_solve_inflow sph-solve sph-wall sph-mesh2particles)
+
+# sph-run: the stages in a run folder, skipping, resuming after SIGKILL, sweeps (issue 9).
+sphworks_test(test_app_run SOURCES test_run.cpp
+              LIBS sphworks::io sphworks_hdf5 nlohmann_json::nlohmann_json
+              LABELS apps TIMEOUT 900)
+add_dependencies(test_app_run sph-run sph-solve sph-wall sph-mesh2particles sph-post)

@@ -105,3 +105,7 @@ add_test(NAME test_parallel_decomposition_3_ranks
           $<TARGET_FILE:test_parallel_decomposition>)
 set_tests_properties(test_parallel_decomposition_3_ranks PROPERTIES LABELS unit TIMEOUT 300
   ENVIRONMENT OMP_NUM_THREADS=1)
+
+# sph-run's engine: sweeps, key records, hashing, manifests (issue 9).
+sphworks_test(test_pipeline SOURCES pipeline/test_pipeline_parts.cpp
+              LIBS sphworks::pipeline sphworks::io)

@@ -403,6 +403,7 @@ void CaseConfig::finish() {
       }
     }
   }
+  read_->clear();  // what loading looked at is no stage's reading
 }
 
 const CaseConfig::Entry& CaseConfig::entry(const std::string& key, ParamType wanted) const {
@@ -415,6 +416,7 @@ const CaseConfig::Entry& CaseConfig::entry(const std::string& key, ParamType wan
   if (!ok)
     throw Error("case parameter '" + key + "' is " + type_name(spec->type) + ", read as " +
                 type_name(wanted));
+  read_->insert(key);
   const auto it = values_.find(key);
   if (it == values_.end()) {
     const auto seg = split_key(key);
@@ -430,6 +432,7 @@ const CaseConfig::Entry& CaseConfig::entry(const std::string& key, ParamType wan
 bool CaseConfig::has(const std::string& key) const {
   if (!table_.find(key))
     throw Error("case parameter '" + key + "' is not declared in the parameter table");
+  read_->insert(key);
   return values_.count(key) > 0;
 }
 
@@ -462,6 +465,7 @@ fs::path CaseConfig::path(const std::string& key) const {
 }
 
 std::vector<std::string> CaseConfig::instances(const std::string& prefix) const {
+  read_->insert(prefix + ".*");
   std::vector<std::string> out;
   const std::size_t n = prefix.empty() ? 0 : prefix.size() + 1;
   for (const auto& i : instances_) {
@@ -473,6 +477,7 @@ std::vector<std::string> CaseConfig::instances(const std::string& prefix) const 
 }
 
 std::string CaseConfig::where(const std::string& key) const {
+  read_->insert(key);
   const auto it = values_.find(key);
   return it == values_.end() ? "" : it->second.where;
 }

@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -65,6 +67,15 @@ class CaseConfig {
   /// order), defaults included: for manifests and logs.
   std::vector<std::pair<std::string, std::string>> resolved() const;
 
+  /// Every key a stage asked for (has, where, the typed getters, path), and for instances() the
+  /// prefix with ".*" appended: what sph-run compares to decide whether a stage must run again
+  /// (docs/sph-run.md). Copies of a config share the record.
+  std::set<std::string> read_keys() const { return *read_; }
+  /// The value of `key` as a TOML literal, followed by " # default" when the table's default
+  /// (a preset may replace it), "" when neither set nor defaulted; for a "prefix.*" key, the
+  /// instance names as a TOML string list. Marks nothing as read.
+  std::string value_text(const std::string& key) const;
+
  private:
   struct Entry {
     ParamValue value;
@@ -87,6 +98,16 @@ class CaseConfig {
   std::string variant_;
   std::map<std::string, Entry> values_;
   std::vector<Instance> instances_;
+  std::shared_ptr<std::set<std::string>> read_ = std::make_shared<std::set<std::string>>();
 };
+
+/// The run folder of a case when none is given: runs/<case.name, or the case file's folder
+/// name>/<variant, or "default">, relative to the working directory.
+std::filesystem::path default_run_dir(const CaseConfig& config, const std::string& variant);
+
+/// Writes the keys `config` was asked for, one "key = value" line each (value_text; an unset
+/// key has an empty value), to `file` through a temporary name: the record a stage leaves for
+/// sph-run (its --record option).
+void write_key_record(const CaseConfig& config, const std::filesystem::path& file);
 
 }  // namespace sphworks::io
