@@ -35,6 +35,7 @@ add_subdirectory(apps/sph-wall)
 add_subdirectory(apps/sph-solve)
 add_subdirectory(apps/sph-post)
 add_subdirectory(apps/sph-run)
+add_subdirectory(tools)
 
 if(SPHWORKS_TESTS)
   add_subdirectory(tests)

@@ -127,7 +127,9 @@ int run(int argc, char** argv) {
 
   log.info("sph-mesh2particles ", version(), ": ",
            *fill ? fill_file : config.file().string(), variant.empty() ? "" : " variant ", variant);
-  const auto result = geometry::mesh_to_particles(config, log);
+  // Generated pieces (a spillway) go to the run folder as STEP and STL, for CAD and ParaView.
+  const auto result = geometry::mesh_to_particles(
+      config, log, *fill ? std::filesystem::path() : out.fluid_h5.parent_path() / "geometry");
   geometry::write_outputs(result, out, config.boolean("output.vtk"),
                           static_cast<int>(config.integer("output.compression")));
   log.info(geometry::summary_text(result));

@@ -9,6 +9,7 @@
 #include "sphworks/geometry/mesh_repair.hpp"
 #include "sphworks/geometry/primitives.hpp"
 #include "sphworks/geometry/solid.hpp"
+#include "sphworks/geometry/spillway.hpp"
 #include "sphworks/geometry/transform.hpp"
 #include "sphworks/io/vtk_writer.hpp"
 
@@ -52,8 +53,32 @@ void check_finite_size(const io::CaseConfig& c, const std::string& k, const Vec3
 }
 
 /// Reads or builds the mesh of one geometry entry; DEMs also set the georeference.
+/// The `spillway` shape of a piece from its keys; defaults from dr and the piece's layers.
+SpillwayShape spillway_shape(const io::CaseConfig& c, const std::string& name, double dr) {
+  SpillwayShape s;
+  s.reservoir_length = c.real(key(name, "reservoir_length"));
+  s.crest_height = c.real(key(name, "crest_height"));
+  s.crest_length = c.real(key(name, "crest_length"));
+  s.chute_slope = c.real(key(name, "chute_slope"));
+  s.chute_length = c.real(key(name, "chute_length"));
+  s.bucket_radius = c.real(key(name, "bucket_radius"));
+  s.lip_angle = c.real(key(name, "lip_angle"));
+  s.width = c.real(key(name, "width"));
+  s.wall_height = c.real(key(name, "wall_height"));
+  // Room for the fictitious layers of both faces of a side wall, so that they never meet.
+  const double room = 2.0 * static_cast<double>(c.integer(key(name, "layers")) + 1) * dr;
+  s.wall_thickness = c.has(key(name, "wall_thickness")) ? c.real(key(name, "wall_thickness")) : room;
+  if (c.has(key(name, "base"))) {
+    s.base = c.real(key(name, "base"));
+  } else {
+    s.base = -1e300;  // the profile first, to find the bucket's lowest point
+    s.base = spillway_profile(s, "geometry." + name).lowest_z - s.wall_thickness;
+  }
+  return s;
+}
+
 Body load_body(const io::CaseConfig& c, const std::string& name, double dr,
-               std::optional<DemSurface>& dem_out) {
+               std::optional<DemSurface>& dem_out, const std::filesystem::path& export_dir) {
   Body b;
   b.name = name;
   b.type = c.string(key(name, "type"));
@@ -73,6 +98,15 @@ Body load_body(const io::CaseConfig& c, const std::string& name, double dr,
     ImportOptions opt;
     opt.cad_mesh_size = c.real(key(name, "cad_mesh_size")) * dr;
     b.mesh = read_mesh(c.path(key(name, "file")), opt);
+  } else if (b.type == "spillway") {
+    if (b.role != "solid")
+      throw InputError(input_message(c.where(key(name, "role")), key(name, "role"),
+                                     "a spillway is a closed solid with the water outside",
+                                     "set role = \"solid\""));
+    // gmsh meshes in the own frame, before the scale: the size is given there.
+    const double size = c.real(key(name, "cad_mesh_size")) * dr / c.real(key(name, "scale"));
+    b.mesh = spillway_mesh(spillway_shape(c, name, dr / c.real(key(name, "scale"))), size,
+                           "geometry." + name, export_dir.empty() ? export_dir : export_dir / name);
   } else if (b.type == "dem") {
     if (b.role != "terrain")
       throw InputError(input_message(c.where(key(name, "role")), key(name, "role"),
@@ -149,7 +183,8 @@ void check_periodic(const io::CaseConfig& c, double dr) {
 
 }  // namespace
 
-Mesh2ParticlesResult mesh_to_particles(const io::CaseConfig& c, Log& log) {
+Mesh2ParticlesResult mesh_to_particles(const io::CaseConfig& c, Log& log,
+                                       const std::filesystem::path& export_dir) {
   const auto t0 = std::chrono::steady_clock::now();
   const double dr = c.real("lattice.dr");
   check_periodic(c, dr);
@@ -159,7 +194,7 @@ Mesh2ParticlesResult mesh_to_particles(const io::CaseConfig& c, Log& log) {
   std::optional<DemSurface> dem;
   for (const auto& name : c.instances("geometry")) {
     std::optional<DemSurface> this_dem;
-    bodies.push_back(load_body(c, name, dr, this_dem));
+    bodies.push_back(load_body(c, name, dr, this_dem, export_dir));
     if (this_dem) {
       if (dem && dem->local_origin != this_dem->local_origin)
         throw InputError(input_message(c.where(key(name, "file")), key(name, "file"),

@@ -5,12 +5,40 @@
 // Units: SI; "dr" means multiples of the lattice spacing lattice.dr; "deg" degrees.
 #include "sphworks/io/parameters.hpp"
 
+#include <string>
+
 namespace sphworks::io {
 
 namespace {
 
 using T = ParamType;
 using P = ParamSpec;
+
+// The `spillway` shape's keys (its own frame: x downstream, z up, the reservoir floor at z = 0).
+void spillway_keys(ParameterTable& t) {
+  const auto len = [&](const char* k, const char* help) {
+    t.add(P(std::string("geometry.*.") + k, T::Real, "m", help).above(0));
+  };
+  len("reservoir_length", "`spillway`: length of the reservoir floor upstream of the dam face.");
+  len("crest_height", "`spillway`: crest elevation above the reservoir floor.");
+  len("crest_length", "`spillway`: length of the flat crest in the flow direction.");
+  t.add(P("geometry.*.chute_slope", T::Real, "deg", "`spillway`: chute angle below horizontal.")
+            .above(0)
+            .below(80));
+  len("chute_length", "`spillway`: chute length along its slope.");
+  len("bucket_radius", "`spillway`: radius of the flip bucket, tangent to the chute.");
+  t.add(P("geometry.*.lip_angle", T::Real, "deg", "`spillway`: bucket lip angle above horizontal.")
+            .at_least(0)
+            .at_most(60));
+  len("width", "`spillway`: channel width between the side walls.");
+  len("wall_height", "`spillway`: height of the side walls' top above the crest.");
+  len("wall_thickness",
+      "`spillway`: thickness of the side walls and of the solid under the profile; default "
+      "2 (layers + 1) dr, room for the fictitious layers of both faces of a side wall.");
+  t.add(P("geometry.*.base", T::Real, "m",
+          "`spillway`: elevation of the solid's bottom; default wall_thickness below the "
+          "bucket's lowest point."));
+}
 
 void case_section(ParameterTable& t) {
   t.describe_section("case", "Identification of the case, copied into every output file.");
@@ -89,8 +117,8 @@ void geometry_section(ParameterTable& t) {
   t.add(P("geometry.*.type", T::String, "",
           "Shape: `box` (min, max), `cylinder` (center, axis, radius, height), `mesh` (a surface "
           "file: STL, OBJ, PLY, or CAD: STEP, IGES, BREP), `dem` (a terrain grid: GeoTIFF or "
-          "ESRI ASCII).")
-            .one_of({"box", "cylinder", "mesh", "dem"})
+          "ESRI ASCII), `spillway` (the parametric ski-jump spillway, docs/spillway.md).")
+            .one_of({"box", "cylinder", "mesh", "dem", "spillway"})
             .require());
   t.add(P("geometry.*.role", T::String, "",
           "`fluid`: a volume to fill with particles; `solid`: a closed obstacle, fluid outside; "
@@ -153,6 +181,7 @@ void geometry_section(ParameterTable& t) {
   t.add(P("geometry.*.project_to", T::String, "",
           "Target CRS of a `dem` given in geographic degrees, e.g. \"EPSG:32631\" (UTM zone "
           "31N); the grid is reprojected into it."));
+  spillway_keys(t);
 }
 
 void solver_section(ParameterTable& t) {

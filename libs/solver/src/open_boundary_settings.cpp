@@ -22,7 +22,10 @@ double InflowSpec::value_at(double t) const {
   return (*lo)[1] + w * ((*hi)[1] - (*lo)[1]);
 }
 
-void resolve_open_boundaries(const io::CaseConfig& cfg, Settings& s) {
+void resolve_open_boundaries(const io::CaseConfig& cfg, Settings& s, const Vec3& frame) {
+  // A level is an elevation along -gravity: the frame moves it by its component along it.
+  const Vec3 g = s.physics.gravity;
+  const double frame_up = g.norm() > 0 ? -frame.dot(g.normalized()) : frame.z();
   const std::string file = cfg.file().empty() ? "the command line" : cfg.file().string();
   const auto set = [&](const std::string& key) { return !cfg.where(key).empty(); };
   for (const std::string& name : cfg.instances("inflow")) {
@@ -32,6 +35,7 @@ void resolve_open_boundaries(const io::CaseConfig& cfg, Settings& s) {
     z.where = cfg.where(k + "polygon");
     z.type = cfg.string(k + "type") == "head" ? InflowType::Head : InflowType::Velocity;
     z.polygon = io::parse_points(cfg.string(k + "polygon"), z.where + " " + k + "polygon");
+    for (Vec3& v : z.polygon) v -= frame;
     std::vector<std::string> given;
     for (const char* v : {"velocity", "discharge", "velocity_series", "discharge_series"})
       if (set(k + v)) given.push_back(k + v);
@@ -64,7 +68,7 @@ void resolve_open_boundaries(const io::CaseConfig& cfg, Settings& s) {
     z.layers = static_cast<int>(cfg.integer(k + "layers"));
     if (set(k + "level")) {
       z.has_level = true;
-      z.level = cfg.real(k + "level");
+      z.level = cfg.real(k + "level") - frame_up;
     }
     if (z.type == InflowType::Head) {
       if (!z.has_level)
@@ -77,7 +81,7 @@ void resolve_open_boundaries(const io::CaseConfig& cfg, Settings& s) {
       if (!z.series.empty())
         throw InputError(input_message(file, given[0], "a series on a head inlet",
                                        "a head inlet controls its rate; give the level instead"));
-      z.level_probe = cfg.vec3(k + "level_probe");
+      z.level_probe = cfg.vec3(k + "level_probe") - frame;
       if (set(k + "surface_area")) z.surface_area = cfg.real(k + "surface_area");
       z.response_time = cfg.real(k + "response_time");
     }
@@ -103,8 +107,8 @@ void resolve_open_boundaries(const io::CaseConfig& cfg, Settings& s) {
       if (!set(k + "min") || !set(k + "max"))
         throw InputError(input_message(file, k + (set(k + "min") ? "max" : "min"), "missing",
                                        "an outflow box needs min and max"));
-      o.min = cfg.vec3(k + "min");
-      o.max = cfg.vec3(k + "max");
+      o.min = cfg.vec3(k + "min") - frame;
+      o.max = cfg.vec3(k + "max") - frame;
       if (!((o.max - o.min).array() > 0).all())
         throw InputError(input_message(file, k + "max", "not above min on every axis",
                                        "give the box's lower corner in min, the upper in max"));
@@ -112,7 +116,7 @@ void resolve_open_boundaries(const io::CaseConfig& cfg, Settings& s) {
       if (!set(k + "point") || !set(k + "normal"))
         throw InputError(input_message(file, k + (set(k + "point") ? "normal" : "point"),
                                        "missing", "an outflow plane needs point and normal"));
-      o.point = cfg.vec3(k + "point");
+      o.point = cfg.vec3(k + "point") - frame;
       o.normal = cfg.vec3(k + "normal");
       if (!(o.normal.norm() > 0))
         throw InputError(input_message(file, k + "normal", "the normal is zero",

@@ -245,7 +245,7 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
     }
   }
 
-  const Settings s = resolve_settings(cfg, bb_min, bb_max);
+  const Settings s = resolve_settings(cfg, bb_min, bb_max, st.meta.local_origin);
   if (st.meta.dr > 0 && std::abs(st.meta.dr - s.dr) > 1e-12 * s.dr)
     throw InputError(input_message(cfg.file().string(), "lattice.dr",
                                    "the case says " + std::to_string(s.dr) + " m but " +

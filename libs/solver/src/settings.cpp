@@ -134,7 +134,7 @@ std::string preset_value(const std::string& scheme, const std::string& preset,
 }
 
 Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
-                          const Vec3& domain_max) {
+                          const Vec3& domain_max, const Vec3& frame) {
   Settings s;
   const std::string file = cfg.file().empty() ? "the command line" : cfg.file().string();
   s.case_name = cfg.string("case.name");
@@ -204,8 +204,8 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
   // The domain and its faces.
   DomainSettings& d = s.domain;
   // where() is "" for a key without a default that nobody set.
-  d.min = cfg.where("domain.min").empty() ? domain_min : cfg.vec3("domain.min");
-  d.max = cfg.where("domain.max").empty() ? domain_max : cfg.vec3("domain.max");
+  d.min = cfg.where("domain.min").empty() ? domain_min : Vec3(cfg.vec3("domain.min") - frame);
+  d.max = cfg.where("domain.max").empty() ? domain_max : Vec3(cfg.vec3("domain.max") - frame);
   d.faces.fill(FacePolicy::Wall);
   for (const std::string& a : cfg.strings("domain.periodic")) {
     const int k = a[0] - 'x';
@@ -244,7 +244,7 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
     p.type = type == "height" ? ProbeType::Height
              : type == "velocity" ? ProbeType::Velocity
                                   : ProbeType::Pressure;
-    p.position = cfg.vec3(k + ".position");
+    p.position = cfg.vec3(k + ".position") - frame;
     p.offset = cfg.real(k + ".offset") * s.dr;
     if (p.type == ProbeType::Pressure) {
       if (cfg.where(k + ".normal").empty())
@@ -256,10 +256,10 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
                                        "give the face normal pointing into the fluid"));
       p.normal.normalize();
     }
-    p.z_max = cfg.where(k + ".z_max").empty() ? d.max.z() : cfg.real(k + ".z_max");
+    p.z_max = cfg.where(k + ".z_max").empty() ? d.max.z() : cfg.real(k + ".z_max") - frame.z();
     s.probes.push_back(p);
   }
-  resolve_open_boundaries(cfg, s);
+  resolve_open_boundaries(cfg, s, frame);
   return s;
 }
 

@@ -31,7 +31,10 @@ struct Mesh2ParticlesResult {
 };
 
 /// Builds the particles and surfaces a case describes. Throws InputError on bad input.
-Mesh2ParticlesResult mesh_to_particles(const io::CaseConfig& config, Log& log);
+/// Generated pieces (type `spillway`) are also written to `export_dir`/NAME.step and .stl
+/// when `export_dir` is not empty.
+Mesh2ParticlesResult mesh_to_particles(const io::CaseConfig& config, Log& log,
+                                       const std::filesystem::path& export_dir = {});
 
 /// The files a run of the stage writes into `dir`.
 struct Mesh2ParticlesOutputs {

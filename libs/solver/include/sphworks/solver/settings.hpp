@@ -154,8 +154,10 @@ struct Settings {
 };
 
 /// The [inflow.*] and [outflow.*] tables of the case into `s` (after the domain and dr are
-/// resolved); InputError naming the key for contradictions. Part of resolve_settings.
-void resolve_open_boundaries(const io::CaseConfig& cfg, Settings& s);
+/// resolved); InputError naming the key for contradictions. Part of resolve_settings; points
+/// are moved into the particles' frame (`frame` subtracted, see resolve_settings).
+void resolve_open_boundaries(const io::CaseConfig& cfg, Settings& s,
+                             const Vec3& frame = Vec3::Zero());
 
 /// "-x", "+x", ... for face index 0..5.
 const char* face_name(int face);
@@ -165,8 +167,12 @@ const char* face_name(int face);
 /// domain.max (the bounding box of the geometry, from the particle files). Throws InputError
 /// naming the key for contradictions (a periodic axis that is also an open face, a period that
 /// is not a whole number of dr, a pressure probe without a normal).
+/// The case gives points in its own frame (absolute coordinates, projected metres for a DEM);
+/// the particle files hold them relative to their local origin `frame` (design §5b), so
+/// domain.min/max, probes, inflow polygons, levels and level probes, and outflow planes and
+/// boxes are moved by -frame. `domain_min/max` are already in the particles' frame.
 Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
-                          const Vec3& domain_max);
+                          const Vec3& domain_max, const Vec3& frame = Vec3::Zero());
 
 /// The value a preset of a scheme ("wcsph" or "isph") gives a solver key ("" when the preset
 /// leaves it to the table), as a TOML literal: for docs and the log.
