@@ -12,7 +12,7 @@ target_sources(sphworks_geometry PRIVATE src/lattice.cpp)
 
 # --- import: meshes, CAD, DEMs, primitives, transforms ---
 target_sources(sphworks_geometry PRIVATE
-  src/mesh_import.cpp src/mesh_import_assimp.cpp src/cad_import_gmsh.cpp src/spillway_gmsh.cpp
+  src/mesh_import.cpp src/mesh_import_assimp.cpp src/cad_import_gmsh.cpp src/spillway_gmsh.cpp src/spillway_case.cpp
   src/dem_import_gdal.cpp src/primitives.cpp src/transform.cpp)
 
 # --- CGAL: repair, inside tests, distances, lattice fill ---

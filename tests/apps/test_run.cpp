@@ -1,7 +1,8 @@
 // sph-run end to end (issue 9; docs/sph-run.md): the stages in their run folder, a changed key
-// reruns exactly the stages downstream of it, an unchanged run skips everything, a solve
-// killed with SIGKILL resumes from its checkpoint and ends where an uninterrupted run ends
-// (bitwise on one rank with fixed threads, within 1e-9 m on two), sweeps, refusals.
+// reruns exactly the stages downstream of it, an unchanged run skips everything, a solve of the
+// spillway's `ci` variant killed with SIGKILL resumes from its checkpoint and ends where an
+// uninterrupted run ends (bitwise on one rank with fixed threads, within 1e-9 m on two),
+// sweeps, refusals.
 #include "test_support.hpp"
 
 #include "sphworks/io/particle_file.hpp"
@@ -29,10 +30,13 @@ const fs::path kCase = sphworks::test::source_dir() / "cases/hydrostatic-tank/ca
 const std::string kShort =
     "--set solver.t_end=0.1 --set output.interval=0.05 --set solver.threads=1";
 
-std::string sph_run(const fs::path& dir, const std::string& args) {
-  return quote(sphworks::test::app("sph-run")) + " " + quote(kCase) + " --run-dir " + quote(dir) +
-         " " + args;
+std::string sph_run(const fs::path& dir, const std::string& args, const fs::path& case_file = kCase) {
+  return quote(sphworks::test::app("sph-run")) + " " + quote(case_file) + " --run-dir " +
+         quote(dir) + " " + args;
 }
+
+// The spillway's `ci` variant (cases/spillway): 0.2 s, about 100 steps, checkpoints every 40.
+const fs::path kSpillway = sphworks::test::source_dir() / "cases/spillway/case.toml";
 
 nlohmann::json manifest(const fs::path& dir) {
   std::ifstream in(dir / "manifest.json");
@@ -164,12 +168,12 @@ TEST(SphRun, RunsTheStagesAndRerunsExactlyWhatAChangedKeyFeeds) {
 
 TEST(SphRun, KilledSolveResumesBitForBitOnOneRank) {
   const fs::path base = sphworks::test::scratch_dir();
-  const std::string args = kShort + " --set output.checkpoint_every=40";
-  auto r = run(sph_run(base / "whole", args + " -q"));
+  const std::string args = "--variant ci --set solver.threads=2";  // a fixed thread count
+  auto r = run(sph_run(base / "whole", args + " -q", kSpillway));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(run_and_kill_solve(sph_run(base / "killed", args), base / "killed"), 137);
+  EXPECT_EQ(run_and_kill_solve(sph_run(base / "killed", args, kSpillway), base / "killed"), 137);
   EXPECT_EQ(manifest(base / "killed")["stages"][2]["status"], "failed");
-  r = run(sph_run(base / "killed", args));  // the same command
+  r = run(sph_run(base / "killed", args, kSpillway));  // the same command
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(actions(base / "killed"), (Actions{{"particles", "skipped"}, {"walls", "skipped"},
                                                {"solve", "resumed"}, {"post", "ran"}}));
@@ -179,12 +183,13 @@ TEST(SphRun, KilledSolveResumesBitForBitOnOneRank) {
 
 TEST(SphRun, KilledSolveResumesOnTwoRanksWithin1e9m) {
   const fs::path base = sphworks::test::scratch_dir();
-  const std::string args = kShort + " --set output.checkpoint_every=40 --np 2";
-  auto r = run(sph_run(base / "whole", args + " -q"));
+  const std::string args = "--variant ci --set solver.threads=1 --np 2";
+  auto r = run(sph_run(base / "whole", args + " -q", kSpillway));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_LE(manifest(base / "whole")["stages"][2]["seconds"].get<double>(), 600.0);
-  EXPECT_EQ(run_and_kill_solve(sph_run(base / "killed", args), base / "killed"), 137);
-  r = run(sph_run(base / "killed", args));
+  const auto steps = sphworks::io::read_particle_metadata(last_snapshot(base / "whole")).step;
+  EXPECT_LE(steps, 200);  // the issue: within 1e-9 m over at most 200 steps
+  EXPECT_EQ(run_and_kill_solve(sph_run(base / "killed", args, kSpillway), base / "killed"), 137);
+  r = run(sph_run(base / "killed", args, kSpillway));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(actions(base / "killed")["solve"], "resumed");
   expect_same_final_state(base / "whole", base / "killed", 1e-9);

@@ -19,6 +19,7 @@ target_link_libraries(sphworks_geometry_test_files PUBLIC GDAL::GDAL sphworks_gm
                       PRIVATE sphworks::options)
 sphworks_test(test_geometry_import
   SOURCES geometry/test_mesh_import.cpp geometry/test_dem_import.cpp geometry/test_primitives.cpp
+    geometry/test_spillway.cpp
   LIBS sphworks::geometry sphworks_geometry_test_files GDAL::GDAL sphworks_gmsh)
 
 # --- geometry: CGAL, lattice fill ---

@@ -53,30 +53,6 @@ void check_finite_size(const io::CaseConfig& c, const std::string& k, const Vec3
 }
 
 /// Reads or builds the mesh of one geometry entry; DEMs also set the georeference.
-/// The `spillway` shape of a piece from its keys; defaults from dr and the piece's layers.
-SpillwayShape spillway_shape(const io::CaseConfig& c, const std::string& name, double dr) {
-  SpillwayShape s;
-  s.reservoir_length = c.real(key(name, "reservoir_length"));
-  s.crest_height = c.real(key(name, "crest_height"));
-  s.crest_length = c.real(key(name, "crest_length"));
-  s.chute_slope = c.real(key(name, "chute_slope"));
-  s.chute_length = c.real(key(name, "chute_length"));
-  s.bucket_radius = c.real(key(name, "bucket_radius"));
-  s.lip_angle = c.real(key(name, "lip_angle"));
-  s.width = c.real(key(name, "width"));
-  s.wall_height = c.real(key(name, "wall_height"));
-  // Room for the fictitious layers of both faces of a side wall, so that they never meet.
-  const double room = 2.0 * static_cast<double>(c.integer(key(name, "layers")) + 1) * dr;
-  s.wall_thickness = c.has(key(name, "wall_thickness")) ? c.real(key(name, "wall_thickness")) : room;
-  if (c.has(key(name, "base"))) {
-    s.base = c.real(key(name, "base"));
-  } else {
-    s.base = -1e300;  // the profile first, to find the bucket's lowest point
-    s.base = spillway_profile(s, "geometry." + name).lowest_z - s.wall_thickness;
-  }
-  return s;
-}
-
 Body load_body(const io::CaseConfig& c, const std::string& name, double dr,
                std::optional<DemSurface>& dem_out, const std::filesystem::path& export_dir) {
   Body b;
@@ -105,7 +81,7 @@ Body load_body(const io::CaseConfig& c, const std::string& name, double dr,
                                      "set role = \"solid\""));
     // gmsh meshes in the own frame, before the scale: the size is given there.
     const double size = c.real(key(name, "cad_mesh_size")) * dr / c.real(key(name, "scale"));
-    b.mesh = spillway_mesh(spillway_shape(c, name, dr / c.real(key(name, "scale"))), size,
+    b.mesh = spillway_mesh(spillway_shape_from_case(c, name), size,
                            "geometry." + name, export_dir.empty() ? export_dir : export_dir / name);
   } else if (b.type == "dem") {
     if (b.role != "terrain")

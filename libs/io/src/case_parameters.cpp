@@ -495,14 +495,17 @@ void post_maps_section(ParameterTable& t) {
           "coordinates (at least 3 vertices, in order around it); its winding gives the normal "
           "by the right-hand rule, Q > 0 along it.")
             .require());
+  t.add(P("post.jet.*.spillway", T::String, "",
+          "sph-post jet: a [geometry.NAME] of type spillway whose lip this is: lip and direction "
+          "follow its shape (so a sweep of its lip_angle needs no other change); instead of lip "
+          "and direction."));
   t.add(P("post.jet.*.lip", T::String, "m",
           "sph-post jet: the lip, a point \"x,y,z\" or a polyline \"x,y,z; x,y,z; ...\" "
-          "along the lip edge (absolute coordinates; its mid-length point is the launch point).")
-            .require());
+          "along the lip edge (absolute coordinates; its mid-length point is the launch point); "
+          "with direction, or spillway instead."));
   t.add(P("post.jet.*.direction", T::Vec3, "",
           "sph-post jet: launch direction, downstream; its part normal to gravity is the jet's "
-          "axis.")
-            .require());
+          "axis."));
   t.add(P("post.jet.*.terrain", T::String, "",
           "sph-post jet: body of surfaces.h5 the jet lands on; empty: the one body whose fluid "
           "side is `up`.")

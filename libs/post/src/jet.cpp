@@ -4,6 +4,7 @@
 #include "sphworks/core/error.hpp"
 #include "sphworks/geometry/convex_hull.hpp"
 #include "sphworks/geometry/solid.hpp"
+#include "sphworks/geometry/spillway.hpp"
 #include "sphworks/io/atomic_file.hpp"
 #include "sphworks/io/case_file.hpp"
 #include "sphworks/io/surface_file.hpp"
@@ -44,8 +45,30 @@ Lip lip_from_case(const io::CaseConfig& cfg, const std::string& name) {
   const std::string k = "post.jet." + name + ".";
   Lip lip;
   lip.name = name;
-  lip.points = parse_points(cfg.string(k + "lip"), cfg.where(k + "lip") + " " + k + "lip", 1);
-  lip.direction = cfg.vec3(k + "direction");
+  if (cfg.has(k + "spillway")) {
+    if (cfg.has(k + "lip") || cfg.has(k + "direction"))
+      throw InputError(input_message(cfg.where(k + "spillway"), k + "spillway",
+                                     "the lip is given twice (spillway, and lip or direction)",
+                                     "keep spillway, or lip with direction"));
+    const std::string piece = cfg.string(k + "spillway");
+    const auto pieces = cfg.instances("geometry");
+    if (std::find(pieces.begin(), pieces.end(), piece) == pieces.end())
+      throw InputError(input_message(cfg.where(k + "spillway"), k + "spillway",
+                                     "no [geometry." + piece + "] in the case",
+                                     "name the spillway's geometry piece"));
+    const auto marks = geometry::spillway_landmarks(cfg, piece);
+    lip.points = marks.lip;
+    lip.direction = marks.launch;
+  } else {
+    if (!cfg.has(k + "lip") || !cfg.has(k + "direction"))
+      throw InputError(input_message(cfg.file().string(), "post.jet." + name,
+                                     "no lip: " + k + (cfg.has(k + "lip") ? "direction" : "lip") +
+                                         " is missing",
+                                     "give lip = \"x,y,z; ...\" and direction = [dx, dy, dz], "
+                                     "or spillway = \"NAME\" of a spillway piece"));
+    lip.points = parse_points(cfg.string(k + "lip"), cfg.where(k + "lip") + " " + k + "lip", 1);
+    lip.direction = cfg.vec3(k + "direction");
+  }
   lip.terrain = cfg.string(k + "terrain");
   lip.bin_dr = cfg.real(k + "bin");
   lip.band_dr = cfg.real(k + "band");

@@ -6,7 +6,11 @@
 // x = 0. The case's scale, rotate and translate place it (scale: a Froude model, e.g. 1/20).
 #include "sphworks/core/triangle_mesh.hpp"
 
+#include "sphworks/io/case_file.hpp"
+
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace sphworks::geometry {
 
@@ -42,5 +46,22 @@ SpillwayProfile spillway_profile(const SpillwayShape& s, const std::string& plac
 /// export_stem.stl (the triangles), in the own frame.
 TriangleMesh spillway_mesh(const SpillwayShape& s, double mesh_size, const std::string& place,
                            const std::filesystem::path& export_stem = {});
+
+/// The shape of the case's piece [geometry.NAME] (type spillway) from its keys; wall_thickness
+/// defaults to 2 (layers + 1) dr and base to wall_thickness below the bucket (in the piece's
+/// own frame, dr divided by its scale).
+SpillwayShape spillway_shape_from_case(const io::CaseConfig& c, const std::string& name);
+
+/// Where the spillway of [geometry.NAME] is in the case's frame (its scale, rotate and
+/// translate applied), for the post-processing: the lip edge across the channel (its two
+/// ends at the side walls' inner faces), the launch
+/// direction (the bucket's tangent at the lip), the crest's mid point and the bucket's
+/// lowest point at mid-width.
+struct SpillwayLandmarks {
+  std::vector<Vec3> lip;  ///< two ends of the lip edge
+  Vec3 launch = Vec3::Zero();
+  Vec3 crest = Vec3::Zero(), bucket_bottom = Vec3::Zero();
+};
+SpillwayLandmarks spillway_landmarks(const io::CaseConfig& c, const std::string& name);
 
 }  // namespace sphworks::geometry
