@@ -3,7 +3,7 @@
 # configures and builds in Release, then optionally runs the test suite or the default case.
 #
 #   bash scripts/setup.sh            install + build
-#   bash scripts/setup.sh --run      install + build + run the pipeline on cases/spheric-test2
+#   bash scripts/setup.sh --run      install + build + sph-run on cases/spheric-test2
 #   bash scripts/setup.sh --test     install + build + run the default test suite
 #
 # Options: --build-dir DIR (default: build), --jobs N (default: all cores), --no-install.
@@ -86,21 +86,15 @@ case "$action" in
     exit "$rc"
     ;;
   run)
-    # The main job: the pipeline as far as it exists, on the shipped default case. A re-run
-    # replaces the earlier run's solver output (--overwrite); nothing else is kept there.
+    # The main job: sph-run on the shipped default case (docs/sph-run.md): particles, walls,
+    # the solver, and the post-processing (the wall-crossing check of every snapshot, the
+    # probes and forces against the MARIN data, pressure maps). A second run skips the stages
+    # whose inputs did not change and resumes an interrupted solve.
     out="$root/runs/spheric-test2/default"
-    case_file="$root/cases/spheric-test2/case.toml"
-    "$build_dir/apps/sph-mesh2particles/sph-mesh2particles" "$case_file" --out-dir "$out"
-    "$build_dir/apps/sph-wall/sph-wall" "$case_file" --run-dir "$out"
-    "$build_dir/apps/sph-solve/sph-solve" "$case_file" --run-dir "$out" --overwrite
-    snaps=("$out"/out/snap_*.h5)
-    # Tolerance a quarter of the case's dr = 0.55/12 (docs/post.md: corner ties).
-    "$build_dir/apps/sph-post/sph-post" check-walls --tolerance 0.0115 \
-      --surfaces "$out/surfaces.h5" "${snaps[@]}"
-    # Probes and forces against the MARIN measurements (PNG, docs/post.md "plot").
-    "$build_dir/apps/sph-post/sph-post" plot "$out" --case "$case_file"
+    (cd "$root" && "$build_dir/apps/sph-run/sph-run" cases/spheric-test2/case.toml)
     echo "setup: done. In ParaView open $out/out/particles.xmf (the flow, XDMF Reader),"
     echo "       $out/walls.vtu and $out/surfaces.vtp; probes and forces: $out/out/*.csv,"
-    echo "       plotted against the MARIN data in $out/post/plots/*.png."
+    echo "       plotted against the MARIN data in $out/post/plots/*.png; what ran:"
+    echo "       $out/manifest.json."
     ;;
 esac

@@ -46,6 +46,8 @@ Command add_plot(CLI::App& app);
 /// pressure-map, discharge, jet: maps and series of a run folder (cmd_<name>.cpp).
 Command add_pressure_map(CLI::App& app);
 Command add_discharge(CLI::App& app);
+/// summary: one row of a run's key results (cmd_summary.cpp).
+Command add_summary(CLI::App& app);
 Command add_jet(CLI::App& app);
 /// surface: the free surface of each snapshot, .vtp + .pvd (cmd_surface.cpp).
 Command add_surface(CLI::App& app);

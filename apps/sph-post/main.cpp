@@ -42,6 +42,7 @@ int run(int argc, char** argv) {
       post_app::add_discharge(app),
       post_app::add_jet(app),
       post_app::add_surface(app),
+      post_app::add_summary(app),
   };
   if (const auto done = apps::parse_command_line(app, common, argc, argv)) return *done;
   Log log(std::cerr, common.quiet ? LogLevel::Warn : LogLevel::Info);

@@ -111,6 +111,12 @@ int run(int argc, char** argv) {
     pipeline::write_sweep_summary(sweep_dir / "summary.csv", points, results);
     log.info("sph-run: ", points.size() - static_cast<std::size_t>(failed), " of ", points.size(),
              " runs succeeded; table: ", (sweep_dir / "summary.csv").string());
+    std::string why;
+    if (pipeline::plot_sweep_summary(sweep_dir / "summary.csv", sweep_dir / "summary.png", points,
+                                     why))
+      log.info("sph-run: picture: ", (sweep_dir / "summary.png").string());
+    else
+      log.info("sph-run: no picture of the sweep: ", why);
   }
   return failed ? code : kExitOk;
 }

@@ -17,7 +17,7 @@ target_sources(sphworks_post PRIVATE src/run_folder.cpp)
 # --- pressure maps, discharge, jet (VTK only in the *_vtk.cpp files) ---
 target_link_libraries(sphworks_post PUBLIC sphworks::sph PRIVATE sphworks::solver ${VTK_LIBRARIES})
 target_sources(sphworks_post PRIVATE src/pressure_map.cpp src/pressure_map_common.cpp
-  src/pressure_map_vtk.cpp src/discharge.cpp src/jet.cpp src/jet_vtk.cpp)
+  src/pressure_map_vtk.cpp src/discharge.cpp src/jet.cpp src/jet_vtk.cpp src/run_summary.cpp)
 
 # --- free surface (VTK only in src/free_surface_vtk.cpp; FiltersCore for vtkFlyingEdges3D) ---
 target_sources(sphworks_post PRIVATE src/free_surface.cpp src/free_surface_field.cpp

@@ -47,7 +47,8 @@ sphworks_test(test_sph_wcsph SOURCES sph/test_wcsph_terms.cpp
 
 # --- post: wall crossings ---
 sphworks_test(test_post_wall_crossing SOURCES post/test_wall_crossing.cpp LIBS sphworks::post)
-sphworks_test(test_post_run_folder SOURCES post/test_run_folder.cpp LIBS sphworks::post sphworks::io)
+sphworks_test(test_post_run_folder SOURCES post/test_run_folder.cpp post/test_run_summary.cpp
+              LIBS sphworks::post sphworks::io)
 sphworks_test(test_post_plot SOURCES post/test_plot.cpp LIBS sphworks::post sphworks::io)
 sphworks_test(test_post_free_surface SOURCES post/test_free_surface.cpp
   LIBS sphworks::post sphworks::solver sphworks::io ${VTK_LIBRARIES})

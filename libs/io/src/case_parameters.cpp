@@ -521,6 +521,33 @@ void post_maps_section(ParameterTable& t) {
             .defaults_to("3"));
 }
 
+void post_summary_section(ParameterTable& t) {
+  t.add(P("post.summary.spillway", T::String, "",
+          "sph-post summary: the [geometry.NAME] of type spillway whose crest elevation and "
+          "width give the head over the crest and the discharge coefficient."));
+  t.add(P("post.summary.head_probe", T::String, "",
+          "sph-post summary: a height probe upstream of the crest: the head over the crest, and "
+          "the quasi-steady window where it varies by at most head_variation."));
+  t.add(P("post.summary.section", T::String, "",
+          "sph-post summary: a [post.section.NAME] whose discharge (sph-post discharge) is "
+          "averaged over the window."));
+  t.add(P("post.summary.jet", T::String, "",
+          "sph-post summary: a [post.jet.NAME] whose throw distance and landing centroid "
+          "(sph-post jet) are averaged."));
+  t.add(P("post.summary.pressure_probes", T::StringList, "",
+          "sph-post summary: pressure probes whose maximum and minimum are reported.")
+            .defaults_to("[]"));
+  t.add(P("post.summary.head_variation", T::Real, "",
+          "sph-post summary: the quasi-steady window's bound on (max - min) / mean of the head "
+          "over the crest.")
+            .above(0)
+            .defaults_to("0.02"));
+  t.add(P("post.summary.min_window", T::Real, "s",
+          "sph-post summary: the shortest stretch that counts as a quasi-steady window.")
+            .above(0)
+            .defaults_to("1.0"));
+}
+
 ParameterTable build() {
   ParameterTable t;
   case_section(t);
@@ -534,6 +561,7 @@ ParameterTable build() {
   output_section(t);
   post_plot_section(t);
   post_maps_section(t);
+  post_summary_section(t);
   return t;
 }
 

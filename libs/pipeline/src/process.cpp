@@ -91,7 +91,7 @@ ChildOutcome run_child(const std::vector<std::string>& argv, const std::filesyst
     ::dup2(fds[1], STDERR_FILENO);
     ::close(fds[0]);
     ::close(fds[1]);
-    ::execv(args[0], args.data());
+    ::execvp(args[0], args.data());  // a bare name is looked up in PATH (gnuplot)
     const std::string msg = std::string("error: cannot start ") + args[0] + ": " +
                             std::strerror(errno) + "\n";
     [[maybe_unused]] const auto w = ::write(STDERR_FILENO, msg.data(), msg.size());

@@ -107,6 +107,8 @@ std::vector<std::vector<std::string>> stage_commands(const std::string& stage, c
     for (const auto& lip : config.instances("post.jet"))
       cmds.push_back(join({post, "jet", dir, "--lip", lip}, c));
     cmds.push_back(join({post, "pressure-map", dir}, c));
+    // Last: it reads what the commands above wrote.
+    cmds.push_back(join({post, "summary", dir}, c));
     return cmds;
   }
   throw Error("stage_commands: unknown stage " + stage);

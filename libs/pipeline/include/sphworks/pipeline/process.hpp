@@ -16,7 +16,7 @@ struct ChildOutcome {
   double seconds = 0.0;  ///< wall-clock time
 };
 
-/// Runs argv (argv[0] a path to an executable) and waits for it. Its stdout and stderr go to
+/// Runs argv (argv[0] a path to an executable, or a name looked up in PATH) and waits for it. Its stdout and stderr go to
 /// `log_file` (appended) and, unless `quiet`, to this process's stderr. `on_start` is called
 /// with the child's pid once it runs. A SIGINT or SIGTERM that reaches this process meanwhile
 /// is sent on to the child (interrupted() then says so). Throws sphworks::Error when the child
