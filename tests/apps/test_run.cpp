@@ -171,6 +171,11 @@ TEST(SphRun, KilledSolveResumesBitForBitOnOneRank) {
   const std::string args = "--variant ci --set solver.threads=2";  // a fixed thread count
   auto r = run(sph_run(base / "whole", args + " -q", kSpillway));
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  // The spillway case end to end: its generated geometry, the jet, pressure maps, the summary.
+  for (const char* f : {"geometry/spillway.step", "geometry/spillway.stl", "post/jet_lip.csv",
+                        "post/discharge_crest.csv", "post/pressure_spillway.pvd", "post/summary.csv"})
+    EXPECT_TRUE(fs::exists(base / "whole" / f)) << f;
+  EXPECT_EQ(manifest(base / "whole")["inputs"].size(), 2u);  // the case file and the valley DEM
   EXPECT_EQ(run_and_kill_solve(sph_run(base / "killed", args, kSpillway), base / "killed"), 137);
   EXPECT_EQ(manifest(base / "killed")["stages"][2]["status"], "failed");
   r = run(sph_run(base / "killed", args, kSpillway));  // the same command

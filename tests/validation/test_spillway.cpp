@@ -1,0 +1,110 @@
+// The ski-jump spillway against the ballistic range (issue 9, `long`; docs/validation.md
+// "long: the spillway's jet"): cases/spillway at its `coarse` resolution, swept over lip angles
+// of 20°, 30° and 40° by sph-run. In each run the jet leaves the bucket and lands in the
+// valley, its throw distance (sph-post jet) is within 15 % of the ballistic range from that
+// run's mean lip velocity, lip angle and drop height, and the three distances are in the
+// ballistic order. The quasi-steady window's head varies by at most 2 % (sph-post summary), and
+// the discharge coefficient there is printed for docs/validation.md.
+#include "csv_table.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <map>
+
+namespace fs = std::filesystem;
+using sphworks::test::quote;
+
+namespace {
+
+struct JetRun {
+  double lip_angle = 0, throw_distance = 0, ballistic = 0, cd = 0, head_variation = 0;
+};
+
+double mean_finite(const std::vector<double>& v) {
+  double s = 0;
+  int n = 0;
+  for (double x : v)
+    if (std::isfinite(x)) {
+      s += x;
+      ++n;
+    }
+  return n ? s / n : std::nan("");
+}
+
+// The run's jet: throw distance, landing height and lip speed over the snapshots with a
+// landing, from post/jet_lip.csv and post/jet_lip_centreline.csv (the first bin past the lip).
+JetRun measure(const fs::path& run, double lip_angle, double lip_z) {
+  JetRun r;
+  r.lip_angle = lip_angle;
+  const auto jet = sphworks::test::read_csv_table(run / "post/jet_lip.csv");
+  const int d = jet.column("throw distance [m]"), lz = jet.column("landing z [m]");
+  std::vector<double> dist, land_z, landed_times;
+  for (const auto& row : jet.rows)
+    if (std::isfinite(row[d])) {
+      dist.push_back(row[d]);
+      land_z.push_back(row[lz]);
+      landed_times.push_back(row[1]);
+    }
+  EXPECT_GE(dist.size(), 5u) << run << ": the jet did not land in the valley";
+  r.throw_distance = mean_finite(dist);
+  const auto cl = sphworks::test::read_csv_table(run / "post/jet_lip_centreline.csv");
+  const int s = cl.column("s [m]"), u = cl.column("u [m/s]"), v = cl.column("v [m/s]"),
+            w = cl.column("w [m/s]");
+  std::map<double, std::pair<double, std::vector<double>>> first_bin;  // time -> (s, speed)
+  for (const auto& row : cl.rows) {
+    if (landed_times.empty() || row[1] < landed_times.front() || row[s] < 0) continue;
+    auto& [s0, speed] = first_bin.try_emplace(row[1], 1e300, std::vector<double>{}).first->second;
+    if (row[s] < s0) {
+      s0 = row[s];
+      speed = {std::sqrt(row[u] * row[u] + row[v] * row[v] + row[w] * row[w])};
+    }
+  }
+  std::vector<double> speeds;
+  for (const auto& [t, e] : first_bin) speeds.push_back(e.second.front());
+  const double U = mean_finite(speeds), g = 9.81, th = lip_angle * M_PI / 180;
+  const double drop = lip_z - mean_finite(land_z);
+  r.ballistic = U * std::cos(th) *
+                (U * std::sin(th) + std::sqrt(U * U * std::sin(th) * std::sin(th) + 2 * g * drop)) / g;
+  const auto summary = sphworks::test::read_csv_table(run / "post/summary.csv");
+  r.cd = summary.rows.empty() ? std::nan("") : summary.rows[0][summary.column("discharge coefficient [-]")];
+  r.head_variation =
+      summary.rows.empty() ? std::nan("") : summary.rows[0][summary.column("head variation [%]")];
+  std::cout << "[ spillway ] lip " << lip_angle << " deg: lip speed " << U << " m/s, drop " << drop
+            << " m, throw " << r.throw_distance << " m against the ballistic " << r.ballistic
+            << " m (" << 100 * (r.throw_distance / r.ballistic - 1) << " %); C_d " << r.cd
+            << ", head variation " << r.head_variation << " %\n";
+  return r;
+}
+
+}  // namespace
+
+TEST(SpillwayLong, JetsLandAtTheBallisticRangeInTheBallisticOrder) {
+  const fs::path dir = sphworks::test::scratch_dir();
+  const fs::path case_file = sphworks::test::source_dir() / "cases/spillway/case.toml";
+  const auto r = sphworks::test::run(quote(sphworks::test::app("sph-run")) + " " + quote(case_file) +
+                                     " --variant coarse --run-dir " + quote(dir) +
+                                     " --sweep geometry.spillway.lip_angle=20,30,40 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // The lip's elevation for each angle: the own frame's lip z plus the translate's 491.1 m
+  // (docs/spillway.md; the unit test Spillway.* checks the profile itself).
+  std::vector<JetRun> runs;
+  for (double a : {20.0, 30.0, 40.0}) {
+    const double tc = 35 * M_PI / 180, tl = a * M_PI / 180;
+    const double centre_z = 4 - 12 * std::sin(tc) + 5 * std::cos(tc);
+    runs.push_back(measure(dir / ("lip_angle=" + std::to_string(static_cast<int>(a))), a,
+                           491.1 + centre_z - 5 * std::cos(tl)));
+  }
+  for (const auto& j : runs) {
+    EXPECT_NEAR(j.throw_distance, j.ballistic, 0.15 * j.ballistic) << "lip " << j.lip_angle;
+    EXPECT_LE(j.head_variation, 2.0) << "lip " << j.lip_angle;
+  }
+  // The ballistic order of the three (from their own ballistic ranges, which include each
+  // run's lip speed and drop).
+  for (std::size_t i = 0; i + 1 < runs.size(); ++i)
+    EXPECT_EQ(runs[i].throw_distance < runs[i + 1].throw_distance,
+              runs[i].ballistic < runs[i + 1].ballistic)
+        << "lips " << runs[i].lip_angle << " and " << runs[i + 1].lip_angle;
+}
