@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdlib>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -22,6 +23,20 @@ using namespace sphworks;
 namespace fs = std::filesystem;
 
 namespace {
+
+// SIGTERM (a batch system's warning before its time limit, sph-run passing one on) and SIGINT
+// (Ctrl-C): the first asks the run to stop after the step in progress with a checkpoint; a
+// second one ends the process at once.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void request_stop(int sig) {
+  if (g_stop_signal != 0) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  g_stop_signal = sig;
+}
 
 int run(int argc, char** argv) {
   CLI::App app{
@@ -78,6 +93,9 @@ int run(int argc, char** argv) {
   opt.restart = restart;
   opt.overwrite = overwrite;
   opt.until_step = until_step;
+  opt.stop_signal = &g_stop_signal;
+  std::signal(SIGTERM, request_stop);
+  std::signal(SIGINT, request_stop);
   const auto r = solver::run_solver(config, opt, log);
   log.info("done: step ", r.last_step, ", t = ", r.time, " s; ", r.steps, " steps in ",
            format_duration(r.wall_seconds), ", ", r.particle_steps_per_second,
@@ -87,6 +105,12 @@ int run(int argc, char** argv) {
   if (r.peak_memory_bytes > 0)
     log.info("peak memory of the run ", r.peak_memory_bytes / 1048576.0, " MiB = ",
              r.peak_memory_bytes / static_cast<double>(r.particles), " bytes per particle");
+  if (r.stopped_by_signal != 0) {
+    log.warn("stopped by signal ", r.stopped_by_signal, " at step ", r.last_step, ", t = ", r.time,
+             " s before t_end; continue with --restart (", (dir / "out/checkpoint.h5").string(),
+             ")");
+    return 128 + r.stopped_by_signal;
+  }
   if (!record.empty() && rank == 0) io::write_key_record(config, record);
   return kExitOk;
 }

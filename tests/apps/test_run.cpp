@@ -1,8 +1,9 @@
 // sph-run end to end (issue 9; docs/sph-run.md): the stages in their run folder, a changed key
 // reruns exactly the stages downstream of it, an unchanged run skips everything, a solve of the
 // spillway's `ci` variant killed with SIGKILL resumes from its checkpoint and ends where an
-// uninterrupted run ends (bitwise on one rank with fixed threads, within 1e-9 m on two),
-// sweeps, refusals.
+// uninterrupted run ends (bitwise on one rank with fixed threads, within 1e-9 m on two), and
+// so does one stopped by SIGTERM to sph-run (the solver stops with a checkpoint); sweeps,
+// refusals.
 #include "test_support.hpp"
 
 #include "sphworks/io/particle_file.hpp"
@@ -61,23 +62,27 @@ fs::path last_snapshot(const fs::path& dir) {
   return last;
 }
 
-// Starts sph-run, kills its sph-solve with SIGKILL once the first periodic checkpoint is
-// there; returns sph-run's exit status.
-int run_and_kill_solve(const std::string& command, const fs::path& dir) {
+// Starts sph-run and, once the first periodic checkpoint is there, either kills its sph-solve
+// with SIGKILL or sends SIGTERM to sph-run itself (which passes it on: the solver stops after
+// its step with a checkpoint); returns sph-run's exit status.
+enum class Stop { KillSolve, TermRun };
+int run_and_stop(const std::string& command, const fs::path& dir, Stop how = Stop::KillSolve) {
   const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", (command + " -q >/dev/null 2>&1").c_str(), nullptr);
+  if (pid == 0) {  // exec: the shell becomes sph-run, so pid is sph-run's
+    ::execl("/bin/sh", "sh", "-c", ("exec " + command + " -q >/dev/null 2>&1").c_str(), nullptr);
     ::_exit(127);
   }
-  bool killed = false;
-  for (int i = 0; i < 6000 && !killed; ++i) {
+  bool sent = false;
+  for (int i = 0; i < 6000 && !sent; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     if (!fs::exists(dir / "out/checkpoint.h5") || !fs::exists(dir / "manifest.json")) continue;
     try {
       const auto m = manifest(dir);
       for (const auto& s : m["stages"])
         if (s["name"] == "solve" && s["status"] == "running" && s["pid"].get<long>() > 0) {
-          killed = ::kill(static_cast<pid_t>(s["pid"].get<long>()), SIGKILL) == 0;
+          sent = how == Stop::KillSolve
+                     ? ::kill(static_cast<pid_t>(s["pid"].get<long>()), SIGKILL) == 0
+                     : ::kill(pid, SIGTERM) == 0;
         }
     } catch (const std::exception&) {
       // the manifest is replaced by rename: a read never sees half of it, but be safe
@@ -85,7 +90,7 @@ int run_and_kill_solve(const std::string& command, const fs::path& dir) {
   }
   int status = 0;
   ::waitpid(pid, &status, 0);
-  EXPECT_TRUE(killed) << "the solve ended before it could be killed";
+  EXPECT_TRUE(sent) << "the solve ended before it could be stopped";
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -176,7 +181,7 @@ TEST(SphRun, KilledSolveResumesBitForBitOnOneRank) {
                         "post/discharge_crest.csv", "post/pressure_spillway.pvd", "post/summary.csv"})
     EXPECT_TRUE(fs::exists(base / "whole" / f)) << f;
   EXPECT_EQ(manifest(base / "whole")["inputs"].size(), 2u);  // the case file and the valley DEM
-  EXPECT_EQ(run_and_kill_solve(sph_run(base / "killed", args, kSpillway), base / "killed"), 137);
+  EXPECT_EQ(run_and_stop(sph_run(base / "killed", args, kSpillway), base / "killed"), 137);
   EXPECT_EQ(manifest(base / "killed")["stages"][2]["status"], "failed");
   r = run(sph_run(base / "killed", args, kSpillway));  // the same command
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -184,6 +189,15 @@ TEST(SphRun, KilledSolveResumesBitForBitOnOneRank) {
                                                {"solve", "resumed"}, {"post", "ran"}}));
   EXPECT_NE(r.output.find("restart from"), std::string::npos) << r.output;
   expect_same_final_state(base / "whole", base / "killed", 0.0);
+
+  // SIGTERM to sph-run: passed on, the solve stops after its step with a checkpoint.
+  EXPECT_EQ(run_and_stop(sph_run(base / "termed", args, kSpillway), base / "termed", Stop::TermRun),
+            143);
+  EXPECT_EQ(manifest(base / "termed")["status"], "interrupted");
+  r = run(sph_run(base / "termed", args, kSpillway));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(actions(base / "termed")["solve"], "resumed");
+  expect_same_final_state(base / "whole", base / "termed", 0.0);
 }
 
 TEST(SphRun, KilledSolveResumesOnTwoRanksWithin1e9m) {
@@ -193,7 +207,7 @@ TEST(SphRun, KilledSolveResumesOnTwoRanksWithin1e9m) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto steps = sphworks::io::read_particle_metadata(last_snapshot(base / "whole")).step;
   EXPECT_LE(steps, 200);  // the issue: within 1e-9 m over at most 200 steps
-  EXPECT_EQ(run_and_kill_solve(sph_run(base / "killed", args, kSpillway), base / "killed"), 137);
+  EXPECT_EQ(run_and_stop(sph_run(base / "killed", args, kSpillway), base / "killed"), 137);
   r = run(sph_run(base / "killed", args, kSpillway));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(actions(base / "killed")["solve"], "resumed");

@@ -87,6 +87,9 @@ ChildOutcome run_child(const std::vector<std::string>& argv, const std::filesyst
   const pid_t pid = ::fork();
   if (pid < 0) throw Error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
+    // Its own process group: a Ctrl-C at the terminal reaches sph-run alone, which passes it
+    // on once (sph-solve takes a second signal as "stop now, no checkpoint").
+    ::setpgid(0, 0);
     ::dup2(fds[1], STDOUT_FILENO);
     ::dup2(fds[1], STDERR_FILENO);
     ::close(fds[0]);

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -495,7 +496,18 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
                                : st.time;
     }
     const bool done = st.time >= t_end - eps_t || (opt.until_step > 0 && st.step >= opt.until_step);
-    if (done) break;
+    // A stop request is agreed on by every rank (one reduction per step), so that all stop
+    // after the same step and write one consistent checkpoint.
+    const int signal_now = opt.stop_signal ? static_cast<int>(*opt.stop_signal) : 0;
+    const bool stop = dist ? dist->any(signal_now != 0) : signal_now != 0;
+    if (done || stop) {
+      if (!done) {
+        sum.stopped_by_signal = signal_now != 0 ? signal_now : SIGTERM;
+        log.info("stopping at step ", st.step, ", t = ", st.time, " s on request (signal ",
+                 sum.stopped_by_signal, "); writing the checkpoint");
+      }
+      break;
+    }
 
     const std::int64_t step_n = st.step;
     const double time_n = st.time;

@@ -15,6 +15,7 @@
 #include "sphworks/solver/settings.hpp"
 
 #include <cstdint>
+#include <csignal>
 #include <filesystem>
 
 namespace sphworks {
@@ -31,6 +32,10 @@ struct RunOptions {
   bool restart = false;         ///< resume from RUN/out/checkpoint.h5
   bool overwrite = false;       ///< a fresh run may replace an existing RUN/out
   std::int64_t until_step = 0;  ///< stop after this step (total count); 0: run to t_end
+  /// Set (non-zero, the signal's number) by a signal handler: the run stops after the step in
+  /// progress, on every rank at the same step, and writes its checkpoint as at the end, so
+  /// that --restart goes on exactly (a cluster's SIGTERM before its time limit, Ctrl-C).
+  const volatile std::sig_atomic_t* stop_signal = nullptr;
 };
 
 struct RunSummary {
@@ -43,6 +48,7 @@ struct RunSummary {
   std::int64_t constrained = 0;  ///< wall-constraint corrections, whole run
   double particle_steps_per_second = 0;
   int snapshots = 0;
+  int stopped_by_signal = 0;     ///< the signal that stopped the run before t_end; 0: none
   /// Peak resident memory of the process above what it held before the run (libraries), i.e.
   /// the particles, the cell list, the work arrays and the file buffers; 0: unknown.
   double peak_memory_bytes = 0;
