@@ -29,7 +29,7 @@ std::size_t fluid_without_buffers(const io::ParticleFile& f, const std::string& 
 FluidBalance::FluidBalance(const fs::path& run_dir, const fs::path& first)
     : csv_(run_dir / "out" / "mass.csv") {
   if (!fs::exists(csv_)) return;
-  const Series s = read_csv_series(csv_);
+  const Series s = read_csv_series(csv_, 1);
   const int in = s.column("entered"), out = s.column("left"), buf = s.column("buffer");
   if (in < 0 || out < 0 || buf < 0)
     throw InputError(input_message(csv_.string(), "header", "lacks entered, left or buffer",

@@ -106,7 +106,7 @@ int Series::column(const std::string& name) const {
   return -1;
 }
 
-Series read_csv_series(const fs::path& file) {
+Series read_csv_series(const fs::path& file, std::size_t min_rows) {
   const std::string name = file.string();
   const std::string fix_run = "give a run folder that sph-solve has written (RUN/out/)";
   const std::string text = read_whole(file, fix_run);
@@ -160,10 +160,12 @@ Series read_csv_series(const fs::path& file) {
       s.values[c - 2].push_back(v);
     }
   }
-  if (s.rows() < 2)
+  if (s.rows() < min_rows)
     throw InputError(input_message(
         name, "",
-        "holds " + std::to_string(s.rows()) + " complete rows; a plot over time needs 2 or more",
+        "holds " + std::to_string(s.rows()) + " complete rows; " +
+            (min_rows == 2 ? std::string("a plot over time needs 2 or more")
+                           : "at least " + std::to_string(min_rows) + " are needed"),
         "let sph-solve run longer"));
   return s;
 }

@@ -108,7 +108,7 @@ SummaryRow summarize_run(const fs::path& run_dir, const SummaryOptions& o,
   }
   const bool probes = fs::exists(out / "probes.csv");
   Series probe_series;
-  if (probes) probe_series = read_csv_series(out / "probes.csv");
+  if (probes) probe_series = read_csv_series(out / "probes.csv", 1);
   row.emplace_back("end time [s]", probes && probe_series.rows() ? probe_series.time.back() : kNaN);
   if (!o.head_probe.empty() && std::isfinite(crest) && probes) {
     const int c = require_column(probe_series, o.head_probe, "post.summary.head_probe");
@@ -129,7 +129,7 @@ SummaryRow summarize_run(const fs::path& run_dir, const SummaryOptions& o,
     const fs::path f = post / ("discharge_" + o.section + ".csv");
     double q = kNaN;
     if (fs::exists(f)) {
-      const Series s = read_csv_series(f);
+      const Series s = read_csv_series(f, 1);
       q = stats(s, require_column(s, "Q particles", "post.summary.section"), window).mean;
     } else {
       log.warn("summary: ", f.string(), " is missing: run sph-post discharge first");
@@ -142,7 +142,7 @@ SummaryRow summarize_run(const fs::path& run_dir, const SummaryOptions& o,
     const fs::path f = post / ("jet_" + o.jet + ".csv");
     Stats d, x, y, z;
     if (fs::exists(f)) {
-      const Series s = read_csv_series(f);
+      const Series s = read_csv_series(f, 1);
       d = stats(s, require_column(s, "throw distance", "post.summary.jet"), span);
       x = stats(s, require_column(s, "landing x", "post.summary.jet"), span);
       y = stats(s, require_column(s, "landing y", "post.summary.jet"), span);

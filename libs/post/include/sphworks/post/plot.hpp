@@ -41,8 +41,9 @@ struct Series {
 /// Reads a CSV time series of the solver (io::CsvSeries, docs/file-format.md "CSV time
 /// series"): header "step,time [s],NAME [UNIT],...", then one row per sampled step. A last
 /// line without its newline (the solver was appending it) is dropped; every other bad row, a
-/// wrong header, fewer than 2 rows or time going back is an InputError naming the file and line.
-Series read_csv_series(const std::filesystem::path& file);
+/// wrong header, fewer than `min_rows` rows or time going back is an InputError naming the file
+/// and line. A plot needs 2 rows; the fluid-count check and the summary take a run of one.
+Series read_csv_series(const std::filesystem::path& file, std::size_t min_rows = 2);
 
 /// Which columns of a reference table hold which signal. Columns count from 1 (as
 /// shared/reference/spheric-test2/README.md §4 numbers them).
