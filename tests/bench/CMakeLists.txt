@@ -30,6 +30,13 @@ add_test(NAME bench_solve_seed
           ${PROJECT_SOURCE_DIR} seed)
 set_tests_properties(bench_solve_seed PROPERTIES LABELS bench TIMEOUT 7200)
 
+# The spillway's `paper` variant (dr = 0.2 m) set up by sph-run, a short solve, the projected
+# time of 16 s of flow (issue 9, bench item).
+add_test(NAME bench_spillway_paper
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_spillway_paper.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_spillway_paper PROPERTIES LABELS bench TIMEOUT 7200)
+
 # One snapshot of ~1 M fluid particles to its free surface (sph-post surface's library path),
 # time per phase on 2 and 1 threads; fails over 10 s on 2 threads.
 add_executable(bench_free_surface bench_free_surface.cpp)
