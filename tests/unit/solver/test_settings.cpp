@@ -105,3 +105,42 @@ TEST(SolverSettings, LaminarLatticeRatio) {
   EXPECT_GT(w30, w20);
   EXPECT_NEAR(w30, 0.9865, 0.002);  // the eta^2 = 0.01 h^2 of the denominator keeps it below 1
 }
+
+// A georeferenced case gives its points in projected metres; the particle files hold them
+// relative to the DEM's local origin, and the solver moves every point of the case there.
+TEST(SolverSettings, CasePointsMoveIntoTheParticlesFrame) {
+  const Vec3 frame(912000, 6385000, 0);
+  const auto cfg = io::CaseConfig::from_overrides(
+      {"lattice.dr=0.5", "domain.min=[911966,6385000,476]", "domain.max=[912048,6385040,502]",
+       "probes.h.type=height", "probes.h.position=[911979.8,6385020,491.1]",
+       "inflow.r.type=head",
+       "inflow.r.polygon=\"911973.8,6385017,491.1; 911973.8,6385023,491.1; "
+       "911973.8,6385023,496.6\"",
+       "inflow.r.level=496.6", "inflow.r.level_probe=[911977.8,6385020,491.1]",
+       "outflow.end.point=[912040,6385000,0]", "outflow.end.normal=[1,0,0]",
+       "outflow.box.min=[912000,6385000,470]", "outflow.box.max=[912010,6385010,480]"},
+      ".");
+  const Settings s = resolve_settings(cfg, Vec3::Zero(), Vec3(1, 1, 1), frame);
+  EXPECT_NEAR((s.domain.min - Vec3(-34, 0, 476)).norm(), 0, 1e-9);
+  EXPECT_NEAR((s.domain.max - Vec3(48, 40, 502)).norm(), 0, 1e-9);
+  ASSERT_EQ(s.probes.size(), 1u);
+  EXPECT_NEAR((s.probes[0].position - Vec3(-20.2, 20, 491.1)).norm(), 0, 1e-6);
+  ASSERT_EQ(s.inflows.size(), 1u);
+  EXPECT_NEAR((s.inflows[0].polygon[0] - Vec3(-26.2, 17, 491.1)).norm(), 0, 1e-6);
+  EXPECT_NEAR(s.inflows[0].level, 496.6, 1e-12);  // the frame has no height: levels stay
+  EXPECT_NEAR((s.inflows[0].level_probe - Vec3(-22.2, 20, 491.1)).norm(), 0, 1e-6);
+  bool plane = false, box = false, back = false;
+  for (const auto& o : s.domain.outflows) {
+    if (o.inlet) {
+      back = true;
+      EXPECT_NEAR(o.inlet->signed_distance(Vec3(-26.2, 20, 492)), 0, 1e-6);
+    } else if (o.box) {
+      box = true;
+      EXPECT_NEAR((o.min - Vec3(0, 0, 470)).norm(), 0, 1e-9);
+    } else {
+      plane = true;
+      EXPECT_NEAR((o.point - Vec3(40, 0, 0)).norm(), 0, 1e-9);
+    }
+  }
+  EXPECT_TRUE(plane && box && back);
+}
