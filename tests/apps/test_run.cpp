@@ -202,7 +202,8 @@ TEST(SphRun, KilledSolveResumesBitForBitOnOneRank) {
 
 TEST(SphRun, KilledSolveResumesOnTwoRanksWithin1e9m) {
   const fs::path base = sphworks::test::scratch_dir();
-  const std::string args = "--variant ci --set solver.threads=1 --np 2";
+  // 0.12 s: about 60 steps, the kill after the checkpoint at step 40.
+  const std::string args = "--variant ci --set solver.t_end=0.12 --set solver.threads=1 --np 2";
   auto r = run(sph_run(base / "whole", args + " -q", kSpillway));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto steps = sphworks::io::read_particle_metadata(last_snapshot(base / "whole")).step;
