@@ -366,7 +366,7 @@ std::vector<std::string> CaseConfig::expand(const std::string& spec_key) const {
         next.push_back(p.empty() ? s : p + "." + s);
         continue;
       }
-      for (const auto& name : instances(p)) next.push_back(p + "." + name);
+      for (const auto& name : instance_names(p)) next.push_back(p + "." + name);
     }
     partial = std::move(next);
   }
@@ -466,6 +466,10 @@ fs::path CaseConfig::path(const std::string& key) const {
 
 std::vector<std::string> CaseConfig::instances(const std::string& prefix) const {
   read_->insert(prefix + ".*");
+  return instance_names(prefix);
+}
+
+std::vector<std::string> CaseConfig::instance_names(const std::string& prefix) const {
   std::vector<std::string> out;
   const std::size_t n = prefix.empty() ? 0 : prefix.size() + 1;
   for (const auto& i : instances_) {

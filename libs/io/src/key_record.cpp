@@ -10,16 +10,8 @@ namespace sphworks::io {
 
 std::string CaseConfig::value_text(const std::string& key) const {
   const std::string wild = ".*";
-  if (key.size() > wild.size() && key.compare(key.size() - wild.size(), wild.size(), wild) == 0) {
-    const std::string prefix = key.substr(0, key.size() - wild.size());
-    std::vector<std::string> names;
-    const std::size_t n = prefix.size() + 1;
-    for (const auto& i : instances_)
-      if (i.path.size() > n && i.path.compare(0, n, prefix + ".") == 0 &&
-          i.path.find('.', n) == std::string::npos)
-        names.push_back(i.path.substr(n));
-    return format_value(names);
-  }
+  if (key.size() > wild.size() && key.compare(key.size() - wild.size(), wild.size(), wild) == 0)
+    return format_value(instance_names(key.substr(0, key.size() - wild.size())));
   const auto it = values_.find(key);
   if (it == values_.end()) return "";
   // A default and the same value set in the file differ where a preset fills the defaults

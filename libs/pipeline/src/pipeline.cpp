@@ -135,13 +135,18 @@ Result run_pipeline(const Request& r, Log& log) {
     const std::string& stage = names[i];
     const StageRecord* before = previous ? previous->stage(stage) : nullptr;
     Action action = Action::Fresh;
-    const std::string launch = launch_fingerprint(stage, config, dir);
+    // Hashes every input file: computed only for a resume check or a stage that runs.
+    std::optional<std::string> launch_cache;
+    const auto launch = [&]() -> const std::string& {
+      if (!launch_cache) launch_cache = launch_fingerprint(stage, config, dir);
+      return *launch_cache;
+    };
     if (i < force_index && !upstream_ran && before) {
       if (before->status == "ok" && outputs_exist(stage, dir) &&
           fingerprint(stage, before->keys, config, dir, m) == before->fingerprint)
         action = Action::Skip;
       else if (stage == "solve" && before->status != "ok" &&
-               before->launch_fingerprint == launch && fs::exists(dir / "out" / "checkpoint.h5"))
+               fs::exists(dir / "out" / "checkpoint.h5") && before->launch_fingerprint == launch())
         action = Action::Resume;
     }
     const auto start = action == Action::Resume ? Start::Resume : Start::Fresh;
@@ -168,7 +173,7 @@ Result run_pipeline(const Request& r, Log& log) {
     rec.action = action_name(action);
     rec.status = "running";
     rec.started = utc_now();
-    rec.launch_fingerprint = launch;
+    rec.launch_fingerprint = launch();
     for (const auto& c : commands) rec.commands.push_back(shell_join(c));
     write_manifest(m, manifest_file);
     log.info("sph-run: ", stage, action == Action::Resume ? ": resuming from the checkpoint" : "",

@@ -14,19 +14,22 @@ namespace sphworks::pipeline {
 
 namespace {
 
+// One CSV line at its commas (no quoted commas: the callers read rows of numbers and plain
+// names only).
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
+  return out;
+}
+
 // A run's post/summary.csv (sph-post summary): its headings and values; empty when absent.
 std::pair<std::vector<std::string>, std::vector<std::string>> run_row(
     const std::filesystem::path& run_dir) {
   std::ifstream in(run_dir / "post" / "summary.csv");
   std::string head, values;
   if (!std::getline(in, head) || !std::getline(in, values)) return {};
-  const auto split = [](const std::string& line) {
-    std::vector<std::string> out;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
-    return out;
-  };
-  auto h = split(head), v = split(values);
+  auto h = split_csv(head), v = split_csv(values);
   if (h.size() != v.size()) return {};
   return {h, v};
 }
@@ -100,21 +103,16 @@ bool plot_sweep_summary(const std::filesystem::path& csv, const std::filesystem:
   std::ifstream in(csv);
   std::string line;
   std::getline(in, line);
-  std::vector<std::string> head;
-  {
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) head.push_back(c);
-  }
-  // A column is worth a panel when some run has a number in it.
+  const std::vector<std::string> head = split_csv(line);
+  // A column is worth a panel when some run has a number in it (the swept values are numbers
+  // here, so no row holds a quoted comma).
   std::vector<bool> has_number(head.size(), false);
   while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::size_t k = 0;
-    for (std::string c; std::getline(ss, c, ','); ++k) {
+    const auto cells = split_csv(line);
+    for (std::size_t k = 0; k < cells.size() && k < head.size(); ++k) {
       char* end = nullptr;
-      const double v = std::strtod(c.c_str(), &end);
-      if (k < head.size() && end != c.c_str() && *end == '\0' && std::isfinite(v))
-        has_number[k] = true;
+      const double v = std::strtod(cells[k].c_str(), &end);
+      if (end != cells[k].c_str() && *end == '\0' && std::isfinite(v)) has_number[k] = true;
     }
   }
   std::vector<std::size_t> panels;

@@ -24,8 +24,8 @@ double InflowSpec::value_at(double t) const {
 
 void resolve_open_boundaries(const io::CaseConfig& cfg, Settings& s, const Vec3& frame) {
   // A level is an elevation along -gravity: the frame moves it by its component along it.
-  const Vec3 g = s.physics.gravity;
-  const double frame_up = g.norm() > 0 ? -frame.dot(g.normalized()) : frame.z();
+  const Vec3 gravity = s.physics.gravity;
+  const double frame_up = gravity.norm() > 0 ? -frame.dot(gravity.normalized()) : frame.z();
   const std::string file = cfg.file().empty() ? "the command line" : cfg.file().string();
   const auto set = [&](const std::string& key) { return !cfg.where(key).empty(); };
   for (const std::string& name : cfg.instances("inflow")) {

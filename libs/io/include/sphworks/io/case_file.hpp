@@ -89,6 +89,7 @@ class CaseConfig {
 
   explicit CaseConfig(const ParameterTable& table) : table_(table) {}
   const Entry& entry(const std::string& key, ParamType wanted) const;
+  std::vector<std::string> instance_names(const std::string& prefix) const;  // marks nothing
   void register_instances(const std::string& path, const std::string& where);
   std::vector<std::string> expand(const std::string& spec_key) const;
   void finish();  // fills defaults, checks required keys
