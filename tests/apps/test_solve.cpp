@@ -242,3 +242,26 @@ TEST(SphSolve, VerletRestartBitForBit) {
   EXPECT_EQ(sphworks::test::read_text(dir / "a/out/probes.csv"),
             sphworks::test::read_text(dir / "b/out/probes.csv"));
 }
+
+// solver.skip_dry_cells (spatial/active_cells.hpp) leaves out only pair calls that do nothing:
+// with it and without, the same steps give bit-identical states, for the `recommended` preset
+// (Adami walls, shifting, symplectic) and for `dualsphysics` (dynamic walls, Verlet).
+TEST(SphSolve, SkippingDryCellsChangesNoBit) {
+  const auto dir = sphworks::test::scratch_dir();
+  const std::string stages = spheric_ci_stages();
+  ASSERT_NO_FATAL_FAILURE(prepare_spheric_ci(dir, {"a", "b", "c", "d"}));
+  const std::pair<const char*, const char*> runs[] = {
+      {"a", "recommended --set solver.skip_dry_cells=true"},
+      {"b", "recommended --set solver.skip_dry_cells=false"},
+      {"c", "dualsphysics --set solver.skip_dry_cells=true"},
+      {"d", "dualsphysics --set solver.skip_dry_cells=false"}};
+  for (const auto& [d, preset] : runs) {
+    const auto r = run(solve_exe() + stages + "--set output.interval=0.01 --set solver.preset=" +
+                       preset + " --run-dir " + quote(dir / d) + " --until-step 60");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  expect_bit_identical(dir / "a/out/checkpoint.h5", dir / "b/out/checkpoint.h5");
+  expect_bit_identical(dir / "c/out/checkpoint.h5", dir / "d/out/checkpoint.h5");
+  EXPECT_EQ(sphworks::test::read_text(dir / "a/out/probes.csv"),
+            sphworks::test::read_text(dir / "b/out/probes.csv"));
+}

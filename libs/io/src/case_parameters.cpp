@@ -325,6 +325,11 @@ void solver_section(ParameterTable& t) {
   t.add(P("solver.threads", T::Int, "", "OpenMP threads; 0: OMP_NUM_THREADS or all cores.")
             .at_least(0)
             .defaults_to("0"));
+  t.add(P("solver.skip_dry_cells", T::Bool, "",
+          "WCSPH: leave out of each step's pair loops the cells with no fluid particle within a "
+          "kernel support (idle walls and fictitious layers); the results are bit-identical, "
+          "false visits every cell (for timing comparisons).")
+            .defaults_to("true"));
 }
 
 void probes_section(ParameterTable& t) {

@@ -200,6 +200,7 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
   s.time.dt_min = cfg.real("solver.dt_min");
   s.time.t_end = cfg.real("solver.t_end");
   s.threads = static_cast<int>(cfg.integer("solver.threads"));
+  s.skip_dry_cells = cfg.boolean("solver.skip_dry_cells");
 
   // The domain and its faces.
   DomainSettings& d = s.domain;

@@ -152,6 +152,8 @@ void Wcsph::prepare(SimState& st) {
     }
   }
   const std::size_t n = ps.size();
+  if (settings_.skip_dry_cells)
+    wet_cells_.build(grid, [&](std::size_t i) { return ps.kind[i] == Kind::Fluid; });
   sph::with_kernel(ph.kernel, settings_.h(), [&](const auto& kernel) {
     if (ph.shepard_every > 0 && st.step > 0 && st.step % ph.shepard_every == 0) {
       scratch_.resize(n);
@@ -176,7 +178,7 @@ void Wcsph::prepare(SimState& st) {
       scratch2_.resize(n);
       u_visc_.resize(n);
       sph::adami_boundary(kernel, grid, ps, ap, {}, scratch_, scratch2_, u_visc_,
-                          settings_.threads);
+                          settings_.threads, wet());
       for (std::size_t i = 0; i < n; ++i) {
         if (ps.kind[i] == Kind::Fluid) {
           u_visc_[i] = ps.velocity[i];
@@ -212,7 +214,7 @@ void Wcsph::prepare(SimState& st) {
       shift_.resize(n);
       sph::FreeSurfaceParams fp;
       fp.dr = settings_.dr;
-      sph::free_surface_flags(kernel, grid, ps, fp, div_, surface_, settings_.threads);
+      sph::free_surface_flags(kernel, grid, ps, fp, div_, surface_, settings_.threads, wet());
       if (dist_) {
         dist_->refresh(div_);
         dist_->refresh(surface_);
@@ -222,7 +224,8 @@ void Wcsph::prepare(SimState& st) {
       sp.law = sph::ShiftingLaw::Skillen;
       sp.A = ph.shifting_coefficient;
       sp.dt = st.dt > 0 ? st.dt : 0.4 * settings_.h() / st.c0;
-      sph::shifting(kernel, grid, ps, sp, surface_, {}, shift_, shift_ws_, settings_.threads);
+      sph::shifting(kernel, grid, ps, sp, surface_, {}, shift_, shift_ws_, settings_.threads,
+                    wet());
     }
   });
 }
@@ -334,9 +337,9 @@ StepInfo Wcsph::advance(SimState& st) {
         sph::eta2_of(h), fourtakas ? rho_h_.data() : nullptr, drho_.data()};
     if (verlet) {
       detail::MomentumContinuityFunctor<K> both{mom, con};
-      spatial::for_each_pair_parallel(grid, ps.position, R, both, settings_.threads);
+      spatial::for_each_pair_parallel(grid, ps.position, R, both, settings_.threads, wet());
     } else {
-      spatial::for_each_pair_parallel(grid, ps.position, R, mom, settings_.threads);
+      spatial::for_each_pair_parallel(grid, ps.position, R, mom, settings_.threads, wet());
     }
 
     // Accelerations at t_n and the time step (ghosts' sums are partial: their owners count).
@@ -380,7 +383,7 @@ StepInfo Wcsph::advance(SimState& st) {
 
     if (!verlet) {
       if (dist_) dist_->refresh(u_new_);
-      spatial::for_each_pair_parallel(grid, ps.position, R, con, settings_.threads);
+      spatial::for_each_pair_parallel(grid, ps.position, R, con, settings_.threads, wet());
     }
   });
 

@@ -2,7 +2,7 @@
 // minimum-image r_ab and r^2 bit for bit, for 0-3 periodic axes, 3, 4, 5 and many cells per
 // axis, radius equal to the cell edge and smaller, random points and lattices; symmetric
 // accumulation equal to the oracle, bit-identical across thread counts, antisymmetric sums
-// vanishing; the gather and point-query variants.
+// vanishing; the gather and point-query variants; the loops restricted to wet cells.
 #include "sphworks/core/error.hpp"
 #include "sphworks/spatial/pair_loop.hpp"
 
@@ -176,6 +176,76 @@ TEST_P(PairLoopPeriodic, MatchesBruteForce) {
       ++configs;
     }
   EXPECT_EQ(configs, 20);
+}
+
+// ActiveCells (active_cells.hpp): the loops given wet and near cells make the calls of the full
+// loops that involve a wet particle (pair loop: a or b; gather OfWet: a; FromWet: b), in the
+// same order per particle, and fewer calls in all. Wet: a slab on the low x face (next to the periodic
+// seam when x is periodic) and every 37th particle.
+TEST_P(PairLoopPeriodic, ActiveCellsLeaveOutOnlyDryCalls) {
+  const std::array<bool, 3> m = GetParam();
+  int configs = 0;
+  for (int reach : {1, 2})
+    for (const std::array<int, 3>& n :
+         {std::array<int, 3>{5, 6, 7}, std::array<int, 3>{12, 5, 10}}) {
+      const Scene s = make(n, m, 0.9, false, 8 * n[0] * n[1] * n[2], 101u + configs, reach);
+      const double radius = reach * s.grid.min_edge();
+      const std::size_t N = s.pos.size();
+      std::vector<char> wet(N);
+      for (std::size_t i = 0; i < N; ++i)
+        wet[i] = s.pos[i].x() < s.grid.box().lo.x() + 0.6 || i % 37 == 0;
+      sphworks::spatial::ActiveCells active;
+      active.build(s.grid, [&](std::size_t i) { return wet[i] != 0; });
+      ASSERT_GT(active.wet_cells(), 0u);
+      ASSERT_LT(active.wet_cells(), s.grid.num_cells());
+      const std::string what = "reach " + std::to_string(reach) + " periodic " +
+                               std::to_string(m[0]) + std::to_string(m[1]) + std::to_string(m[2]);
+      using PerParticle = std::vector<std::vector<Pair>>;
+      const auto record = [&](PerParticle& per) {
+        per.assign(N, {});
+        return [&per](std::size_t a, std::size_t b, const Vec3& d, double r2) {
+          per[a].push_back({a, b, d, r2});
+        };
+      };
+      // The calls with a wet particle, in order, are those of the full loop; the calls left
+      // out are calls without one (calls without one may remain: a dry pair in a wet cell).
+      const auto expect_filtered = [&](const PerParticle& full, const PerParticle& part,
+                                       auto keep, const std::string& loop) {
+        std::size_t kept = 0, n_full = 0, n_part = 0;
+        for (std::size_t a = 0; a < N; ++a) {
+          std::vector<Pair> want, got;
+          for (const Pair& p : full[a])
+            if (keep(p)) want.push_back(p);
+          for (const Pair& p : part[a])
+            if (keep(p)) got.push_back(p);
+          kept += want.size();
+          n_full += full[a].size();
+          n_part += part[a].size();
+          ASSERT_EQ(got.size(), want.size()) << what << " " << loop << " particle " << a;
+          for (std::size_t k = 0; k < want.size(); ++k) {
+            ASSERT_EQ(got[k].b, want[k].b) << what << " " << loop;
+            ASSERT_EQ(got[k].d, want[k].d) << what << " " << loop;
+            ASSERT_EQ(got[k].r2, want[k].r2) << what << " " << loop;
+          }
+        }
+        EXPECT_GT(kept, 0u) << what << " " << loop;
+        EXPECT_LT(n_part, n_full) << what << " " << loop;  // the cells leave something out
+      };
+      PerParticle full, part;
+      sphworks::spatial::for_each_pair_parallel(s.grid, s.pos, radius, record(full), 2);
+      sphworks::spatial::for_each_pair_parallel(s.grid, s.pos, radius, record(part), 2, &active);
+      expect_filtered(full, part, [&](const Pair& p) { return wet[p.a] || wet[p.b]; },
+                      "for_each_pair_parallel");
+      sphworks::spatial::for_each_neighbour(s.grid, s.pos, radius, record(full), 2);
+      sphworks::spatial::for_each_neighbour(s.grid, s.pos, radius, record(part), 2, &active,
+                                            sphworks::spatial::Gather::OfWet);
+      expect_filtered(full, part, [&](const Pair& p) { return wet[p.a] != 0; }, "gather OfWet");
+      sphworks::spatial::for_each_neighbour(s.grid, s.pos, radius, record(part), 2, &active,
+                                            sphworks::spatial::Gather::FromWet);
+      expect_filtered(full, part, [&](const Pair& p) { return wet[p.b] != 0; }, "gather FromWet");
+      ++configs;
+    }
+  EXPECT_EQ(configs, 4);
 }
 
 INSTANTIATE_TEST_SUITE_P(Axes, PairLoopPeriodic,

@@ -150,6 +150,7 @@ struct Settings {
   std::vector<ProbeSpec> probes;
   std::vector<InflowSpec> inflows;
   int threads = 0;
+  bool skip_dry_cells = true;  // solver.skip_dry_cells (spatial/active_cells.hpp)
   double h() const { return physics.alpha * dr; }
 };
 

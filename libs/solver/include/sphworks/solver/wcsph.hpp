@@ -23,6 +23,7 @@
 #include "sphworks/solver/scheme.hpp"
 #include "sphworks/solver/settings.hpp"
 #include "sphworks/solver/state.hpp"
+#include "sphworks/spatial/active_cells.hpp"
 #include "sphworks/spatial/cell_grid.hpp"
 #include "sphworks/sph/shifting.hpp"
 
@@ -81,6 +82,9 @@ class Wcsph final : public Scheme {
   Settings settings_;
   Distribution* dist_ = nullptr;
   spatial::CellGrid grid_;
+  // Cells with fluid (wet) and near it, rebuilt after each sort; null when every cell is visited.
+  spatial::ActiveCells wet_cells_;
+  const spatial::ActiveCells* wet() const { return settings_.skip_dry_cells ? &wet_cells_ : nullptr; }
   // Per-particle work arrays, reused every step (no allocation once the count is stable).
   int num_bodies_ = 0;
   double laminar_factor_ = 0;  // K as applied (calibrated or not)

@@ -39,6 +39,7 @@
 // (tests/unit/spatial). They are not bit-identical to for_each_pair, which visits cells in
 // another order (equal to round-off).
 #include "sphworks/core/error.hpp"
+#include "sphworks/spatial/active_cells.hpp"
 #include "sphworks/spatial/cell_grid.hpp"
 
 #include <omp.h>
@@ -83,9 +84,11 @@ inline bool neighbour(const CellGrid& g, int gaxis, int i, int d, int& j, double
 }
 
 // Appends the cells (i0 + d0, i1 + d1, i2 + d2), d0 = d0_lo..reach, as ranges (contiguous cells
-// with the same shift merged: a row is one range, two where it wraps). Returns the new count.
+// with the same shift merged: a row is one range, two where it wraps). With `only` non-null, the
+// cells c with only[c] == 0 are left out. Returns the new count.
 inline int add_row(const CellGrid& g, std::span<const CellGrid::Index> cs, std::size_t own, int i0,
-                   int i1, int i2, int d0_lo, int d1, int d2, Range* out, int count) {
+                   int i1, int i2, int d0_lo, int d1, int d2, Range* out, int count,
+                   const std::uint8_t* only = nullptr) {
   int j1, j2;
   double s1, s2;
   if (!neighbour(g, 1, i1, d1, j1, s1) || !neighbour(g, 2, i2, d2, j2, s2)) return count;
@@ -97,6 +100,10 @@ inline int add_row(const CellGrid& g, std::span<const CellGrid::Index> cs, std::
     double s0;
     if (!neighbour(g, 0, i0, d0, j0, s0)) continue;
     const std::size_t lin = g.linear(j0, j1, j2);
+    if (only && !only[lin]) {
+      have_prev = false;
+      continue;
+    }
     if (have_prev && lin == prev_lin + 1 && s0 == prev_s0) {
       out[count - 1].end = cs[lin + 1];
     } else {
@@ -126,24 +133,25 @@ inline constexpr int kMaxFullRanges = 2 * (2 * CellGrid::kMaxReach + 1) * (2 * C
 // cell in linear order: d0 = 1..reach in its own row, then the rows d2 = 0, d1 = 1..reach and
 // d2 = 1..reach, d1 = -reach..reach, each with d0 = -reach..reach (reach 1: 13 cells).
 inline int half_stencil(const CellGrid& g, std::span<const CellGrid::Index> cs, int i0, int i1,
-                        int i2, Range* out) {
+                        int i2, Range* out, const std::uint8_t* only = nullptr) {
   const std::size_t own = g.linear(i0, i1, i2);
   const int R = g.reach();
-  int n = add_row(g, cs, own, i0, i1, i2, 1, 0, 0, out, 0);
-  for (int d1 = 1; d1 <= R; ++d1) n = add_row(g, cs, own, i0, i1, i2, -R, d1, 0, out, n);
+  int n = add_row(g, cs, own, i0, i1, i2, 1, 0, 0, out, 0, only);
+  for (int d1 = 1; d1 <= R; ++d1) n = add_row(g, cs, own, i0, i1, i2, -R, d1, 0, out, n, only);
   for (int d2 = 1; d2 <= R; ++d2)
-    for (int d1 = -R; d1 <= R; ++d1) n = add_row(g, cs, own, i0, i1, i2, -R, d1, d2, out, n);
+    for (int d1 = -R; d1 <= R; ++d1) n = add_row(g, cs, own, i0, i1, i2, -R, d1, d2, out, n, only);
   return n;
 }
 
 // All (2 reach + 1)^3 cells around (i0, i1, i2), own included, rows in linear order.
 inline int full_stencil(const CellGrid& g, std::span<const CellGrid::Index> cs, int i0, int i1,
-                        int i2, Range* out) {
+                        int i2, Range* out, const std::uint8_t* only = nullptr) {
   const std::size_t own = g.linear(i0, i1, i2);
   const int R = g.reach();
   int n = 0;
   for (int d2 = -R; d2 <= R; ++d2)
-    for (int d1 = -R; d1 <= R; ++d1) n = add_row(g, cs, own, i0, i1, i2, -R, d1, d2, out, n);
+    for (int d1 = -R; d1 <= R; ++d1)
+      n = add_row(g, cs, own, i0, i1, i2, -R, d1, d2, out, n, only);
   return n;
 }
 
@@ -189,43 +197,70 @@ inline void pairs_in_range(const Vec3* pos, std::size_t a, const Vec3& xa, std::
   }
 }
 
-// Every pair of cell (i0, i1, i2) with itself and with its half stencil, each pair once.
+// The pairs of particle a (at xa) with the ranges of a stencil.
 template <class F>
-inline void half_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, const Vec3* pos,
-                      int i0, int i1, int i2, double R2, F& f) {
-  const std::size_t own = g.linear(i0, i1, i2);
-  const std::size_t a0 = cs[own], a1 = cs[own + 1];
-  if (a0 == a1) return;
-  Range ranges[kMaxHalfRanges];
-  const int nr = half_stencil(g, cs, i0, i1, i2, ranges);
-  const Vec3 zero = Vec3::Zero();
-  for (std::size_t a = a0; a < a1; ++a) {
-    const Vec3 xa = pos[a];
-    pairs_in_range<false, false>(pos, a, xa, a + 1, a1, zero, R2, f);
-    for (int k = 0; k < nr; ++k) {
-      const Range& r = ranges[k];
-      if (r.begin == r.end) continue;
-      if (r.swap) {
-        if (r.shifted) pairs_in_range<true, true>(pos, a, xa, r.begin, r.end, r.shift, R2, f);
-        else pairs_in_range<true, false>(pos, a, xa, r.begin, r.end, r.shift, R2, f);
-      } else {
-        if (r.shifted) pairs_in_range<false, true>(pos, a, xa, r.begin, r.end, r.shift, R2, f);
-        else pairs_in_range<false, false>(pos, a, xa, r.begin, r.end, r.shift, R2, f);
-      }
+inline void pairs_in_ranges(const Vec3* pos, std::size_t a, const Vec3& xa, const Range* ranges,
+                            int nr, double R2, F& f) {
+  for (int k = 0; k < nr; ++k) {
+    const Range& r = ranges[k];
+    if (r.begin == r.end) continue;
+    if (r.swap) {
+      if (r.shifted) pairs_in_range<true, true>(pos, a, xa, r.begin, r.end, r.shift, R2, f);
+      else pairs_in_range<true, false>(pos, a, xa, r.begin, r.end, r.shift, R2, f);
+    } else {
+      if (r.shifted) pairs_in_range<false, true>(pos, a, xa, r.begin, r.end, r.shift, R2, f);
+      else pairs_in_range<false, false>(pos, a, xa, r.begin, r.end, r.shift, R2, f);
     }
   }
 }
 
-// Every neighbour b != a of each particle a of cell (i0, i1, i2).
+// Every pair of cell (i0, i1, i2) with itself and with its half stencil, each pair once. With
+// `active`: nothing for a cell that is not near a wet one; a dry particle's pairs with the wet
+// cells of the stencil only (and with its own cell when that is wet): a pair of two dry
+// particles is of no interest.
 template <class F>
-inline void gather_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, const Vec3* pos,
-                        int i0, int i1, int i2, double R2, F& f) {
+inline void half_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, const Vec3* pos,
+                      int i0, int i1, int i2, double R2, F& f, const ActiveCells* active) {
   const std::size_t own = g.linear(i0, i1, i2);
   const std::size_t a0 = cs[own], a1 = cs[own + 1];
   if (a0 == a1) return;
-  Range ranges[kMaxFullRanges];
-  const int nr = full_stencil(g, cs, i0, i1, i2, ranges);
+  if (active && !active->near(own)) return;
+  const bool own_wet = !active || active->wet(own);
+  Range ranges[kMaxHalfRanges], wet_ranges[kMaxHalfRanges];
+  const int nr = own_wet ? half_stencil(g, cs, i0, i1, i2, ranges) : 0;
+  const int nw = active ? half_stencil(g, cs, i0, i1, i2, wet_ranges, active->wet_mask()) : 0;
+  if (!own_wet && nw == 0) return;
+  const Vec3 zero = Vec3::Zero();
   for (std::size_t a = a0; a < a1; ++a) {
+    const Vec3 xa = pos[a];
+    if (own_wet) pairs_in_range<false, false>(pos, a, xa, a + 1, a1, zero, R2, f);
+    if (!active || active->wet_particle(a)) pairs_in_ranges(pos, a, xa, ranges, nr, R2, f);
+    else pairs_in_ranges(pos, a, xa, wet_ranges, nw, R2, f);
+  }
+}
+
+// Every neighbour b != a of each particle a of cell (i0, i1, i2); with an ActiveCells, only the
+// cells that `gather` asks for.
+template <class F>
+inline void gather_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, const Vec3* pos,
+                        int i0, int i1, int i2, double R2, F& f, const ActiveCells* active,
+                        Gather gather) {
+  const std::size_t own = g.linear(i0, i1, i2);
+  const std::size_t a0 = cs[own], a1 = cs[own + 1];
+  if (a0 == a1) return;
+  const std::uint8_t* only = nullptr;
+  if (active) {
+    if (gather == Gather::OfWet && !active->wet(own)) return;
+    if (gather == Gather::FromWet) {
+      if (!active->near(own)) return;
+      only = active->wet_mask();
+    }
+  }
+  Range ranges[kMaxFullRanges];
+  const int nr = full_stencil(g, cs, i0, i1, i2, ranges, only);
+  const bool of_wet = active && gather == Gather::OfWet;
+  for (std::size_t a = a0; a < a1; ++a) {
+    if (of_wet && !active->wet_particle(a)) continue;
     const Vec3 xa = pos[a];
     for (int k = 0; k < nr; ++k) {
       const Range& r = ranges[k];
@@ -253,6 +288,13 @@ inline void check_loop(const CellGrid& g, std::size_t npos, double radius, const
 
 inline int thread_count(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
 
+inline void check_active(const CellGrid& g, const ActiveCells* active, const char* who) {
+  if (active && active->num_cells() != g.num_cells())
+    throw Error(std::string(who) + ": the active cells were built for " +
+                std::to_string(active->num_cells()) + " cells, the grid has " +
+                std::to_string(g.num_cells()) + " (build them on this grid after its sort)");
+}
+
 }  // namespace detail
 
 /// Serial: f(a, b, r_ab, r2) once per unordered pair with r2 < radius^2, a < b (storage order).
@@ -263,16 +305,20 @@ void for_each_pair(const CellGrid& g, std::span<const Vec3> pos, double radius, 
   const auto cs = g.cell_start();
   for (int i2 = 0; i2 < g.n(2); ++i2)
     for (int i1 = 0; i1 < g.n(1); ++i1)
-      for (int i0 = 0; i0 < g.n(0); ++i0) detail::half_cell(g, cs, pos.data(), i0, i1, i2, R2, f);
+      for (int i0 = 0; i0 < g.n(0); ++i0)
+        detail::half_cell(g, cs, pos.data(), i0, i1, i2, R2, f, nullptr);
 }
 
 /// Parallel, race-free and deterministic (bit-identical for any thread count; see the header
 /// comment): the pairs of for_each_pair, a < b, for symmetric accumulation into both a and b.
-/// threads <= 0: OpenMP's default (omp_get_max_threads()).
+/// threads <= 0: OpenMP's default (omp_get_max_threads()). With `active` (built on g after its
+/// sort): only pairs with a particle in a wet cell, in the same order (active_cells.hpp), for
+/// functors that do nothing unless a or b is a particle of interest.
 template <class F>
 void for_each_pair_parallel(const CellGrid& g, std::span<const Vec3> pos, double radius, F&& f,
-                            int threads = 0) {
+                            int threads = 0, const ActiveCells* active = nullptr) {
   detail::check_loop(g, pos.size(), radius, "for_each_pair_parallel");
+  detail::check_active(g, active, "for_each_pair_parallel");
   const double R2 = radius * radius;
   const auto cs = g.cell_start();
   const auto layers = g.slab_layers();
@@ -286,17 +332,22 @@ void for_each_pair_parallel(const CellGrid& g, std::span<const Vec3> pos, double
     for (int k = (phase + g.first_slab_phase()) % 2; k < S; k += 2)
       for (int i2 = layers[k]; i2 < layers[k + 1]; ++i2)
         for (int i1 = 0; i1 < g.n(1); ++i1)
-          for (int i0 = 0; i0 < g.n(0); ++i0) detail::half_cell(g, cs, x, i0, i1, i2, R2, f);
+          for (int i0 = 0; i0 < g.n(0); ++i0)
+            detail::half_cell(g, cs, x, i0, i1, i2, R2, f, active);
   }
 }
 
 /// Parallel gather: for each particle a, f(a, b, r_ab, r2) for every b != a with r2 < radius^2
 /// (neighbour cells in linear order, b ascending within a cell). f writes data of a only. Each
-/// a is handled by one thread in a fixed order: bit-identical for any thread count.
+/// a is handled by one thread in a fixed order: bit-identical for any thread count. With
+/// `active` (built on g after its sort), the particles and neighbours that `gather` names
+/// (active_cells.hpp), for functors that do nothing outside them.
 template <class F>
 void for_each_neighbour(const CellGrid& g, std::span<const Vec3> pos, double radius, F&& f,
-                        int threads = 0) {
+                        int threads = 0, const ActiveCells* active = nullptr,
+                        Gather gather = Gather::OfWet) {
   detail::check_loop(g, pos.size(), radius, "for_each_neighbour");
+  detail::check_active(g, active, "for_each_neighbour");
   const double R2 = radius * radius;
   const auto cs = g.cell_start();
   const Vec3* x = pos.data();
@@ -304,7 +355,8 @@ void for_each_neighbour(const CellGrid& g, std::span<const Vec3> pos, double rad
 #pragma omp parallel for schedule(static, 1) num_threads(detail::thread_count(threads))
   for (int i2 = 0; i2 < n2; ++i2)
     for (int i1 = 0; i1 < g.n(1); ++i1)
-      for (int i0 = 0; i0 < g.n(0); ++i0) detail::gather_cell(g, cs, x, i0, i1, i2, R2, f);
+      for (int i0 = 0; i0 < g.n(0); ++i0)
+        detail::gather_cell(g, cs, x, i0, i1, i2, R2, f, active, gather);
 }
 
 /// Serial point query: f(b, r, r2) for every particle b with r2 < radius^2, r = (p - x_b) - s

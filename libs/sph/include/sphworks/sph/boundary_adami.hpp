@@ -47,12 +47,14 @@ struct AdamiParams {
 /// ps.size()), or empty for fixed walls. The outputs must not alias ps.pressure, ps.density or
 /// ps.velocity (u_wall is read from ps.velocity; the extrapolated velocity is for the viscous term
 /// only and must not replace the wall's kinematic velocity). The grid must be built on
-/// ps.position with a cell edge >= kernel.support().
+/// ps.position with a cell edge >= kernel.support(). wet_fluid: the grid's cells wet where they
+/// hold a fluid particle, or null; with it only walls near the fluid are visited (the same
+/// results).
 template <class K>
 void adami_boundary(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
                     const AdamiParams& params, std::span<const Vec3> wall_accel,
                     std::span<double> p_out, std::span<double> rho_out, std::span<Vec3> u_out,
-                    int threads = 0) {
+                    int threads = 0, const spatial::ActiveCells* wet_fluid = nullptr) {
   const std::size_t n = ps.size();
   if (p_out.size() != n || rho_out.size() != n || u_out.size() != n ||
       (!wall_accel.empty() && wall_accel.size() != n))
@@ -97,7 +99,7 @@ void adami_boundary(const K& kernel, const spatial::CellGrid& grid, const Partic
         S[w] += W;
         U[w] += W * u[f];
       },
-      threads);
+      threads, wet_fluid, spatial::Gather::FromWet);
   const Tait& eos = params.eos;
   const double p_min = params.min_pressure_B * eos.B();
 #pragma omp parallel for schedule(static) num_threads(spatial::detail::thread_count(threads))

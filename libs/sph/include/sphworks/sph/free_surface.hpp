@@ -105,10 +105,12 @@ struct FreeSurfaceParams {
 };
 
 /// div r of every fluid particle into div_out (size ps.size(); 0 for non-fluid particles), summed
-/// over all neighbours (fluid and boundary). The grid must be built on ps.position.
+/// over all neighbours (fluid and boundary). The grid must be built on ps.position. wet_fluid:
+/// the grid's cells wet where they hold a fluid particle, or null (the same results).
 template <class K>
 void position_divergence(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
-                         std::span<double> div_out, int threads = 0) {
+                         std::span<double> div_out, int threads = 0,
+                         const spatial::ActiveCells* wet_fluid = nullptr) {
   const std::size_t n = ps.size();
   if (div_out.size() != n)
     throw Error("position_divergence: div_out has " + std::to_string(div_out.size()) +
@@ -125,7 +127,7 @@ void position_divergence(const K& kernel, const spatial::CellGrid& grid, const P
         const double r = std::sqrt(r2);
         div[a] -= (m[b] / rho[b]) * r * kernel.dW(r);
       },
-      threads);
+      threads, wet_fluid, spatial::Gather::OfWet);
 }
 
 /// div r (into div_out, as position_divergence) and the free-surface flags: flags_out[a] = 1 for
@@ -135,12 +137,12 @@ template <class K>
 std::size_t free_surface_flags(const K& kernel, const spatial::CellGrid& grid,
                                const ParticleSet& ps, const FreeSurfaceParams& params,
                                std::span<double> div_out, std::span<std::uint8_t> flags_out,
-                               int threads = 0) {
+                               int threads = 0, const spatial::ActiveCells* wet_fluid = nullptr) {
   if (!(params.dr > 0)) throw Error("free_surface_flags: FreeSurfaceParams::dr must be positive");
   if (flags_out.size() != ps.size())
     throw Error("free_surface_flags: flags_out has " + std::to_string(flags_out.size()) +
                 " entries for " + std::to_string(ps.size()) + " particles");
-  position_divergence(kernel, grid, ps, div_out, threads);
+  position_divergence(kernel, grid, ps, div_out, threads, wet_fluid);
   const double thr = params.threshold(kernel);
   std::size_t count = 0;
   for (std::size_t a = 0; a < ps.size(); ++a) {

@@ -68,12 +68,13 @@ struct ShiftingWorkspace {
 /// the free-surface flags of free_surface_flags() (size ps.size()), or empty for no free-surface
 /// treatment. normals: optional unit normals pointing out of the fluid (size ps.size()) used
 /// instead of -G/|G| for the treated particles; empty: -G/|G|. The grid must be built on
-/// ps.position with a cell edge >= kernel.support().
+/// ps.position with a cell edge >= kernel.support(). wet_fluid: the grid's cells wet where they
+/// hold a fluid particle, or null (the same results).
 template <class K>
 void shifting(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
               const ShiftingParams& params, std::span<const std::uint8_t> surface_flags,
               std::span<const Vec3> normals, std::span<Vec3> shift_out, ShiftingWorkspace& ws,
-              int threads = 0) {
+              int threads = 0, const spatial::ActiveCells* wet_fluid = nullptr) {
   const std::size_t n = ps.size();
   if (!(params.dr > 0)) throw Error("shifting: ShiftingParams::dr must be positive");
   if (params.law == ShiftingLaw::Skillen && !(params.dt > 0))
@@ -119,7 +120,7 @@ void shifting(const K& kernel, const spatial::CellGrid& grid, const ParticleSet&
         }
         if (flag && flag[b] && kind[b] == Kind::Fluid) near[a] = 1;
       },
-      threads);
+      threads, wet_fluid, spatial::Gather::OfWet);
   const double h = kernel.h;
   const double cap = params.max_shift > 0 ? params.max_shift * params.dr : 0.0;
 #pragma omp parallel for schedule(static) num_threads(spatial::detail::thread_count(threads))
