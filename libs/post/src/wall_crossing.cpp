@@ -56,7 +56,10 @@ class BodySurface {
     for (std::size_t t = 0; t < tri_.size(); ++t)
       for (int k = 0; k < 3; ++k) {
         const auto v = tri_[t][k], w = tri_[t][(k + 1) % 3], u = tri_[t][(k + 2) % 3];
-        auto& e = edges_[std::minmax(v, w)];
+        // try_emplace with an explicit zero: operator[] would value-initialise the Vec3, and an
+        // Eigen vector's default constructor leaves it uninitialised (a garbage pseudo-normal
+        // flagged fluid above a terrain as crossed).
+        auto& e = edges_.try_emplace(std::minmax(v, w), Vec3::Zero(), 0).first->second;
         e.first += normal_[t];
         ++e.second;
         // Angle-weighted vertex pseudo-normal (Bærentzen & Aanæs 2005).

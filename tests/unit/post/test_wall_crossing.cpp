@@ -6,9 +6,23 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <new>
 
 using namespace sphworks;
 using post::FeatureKind;
+
+// Every allocation of this test program starts dirty (bytes 0xc1: doubles of about -2.3e6), so
+// that a value read before it is written shows (the edge pseudo-normals of the terrain test).
+void* operator new(std::size_t n) {
+  void* p = std::malloc(n ? n : 1);
+  if (!p) throw std::bad_alloc();
+  std::memset(p, 0xc1, n);
+  return p;
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -191,6 +205,37 @@ TEST(WallCrossing, TerrainCatchesAParticleBelowIt) {
   EXPECT_EQ(r.crossings[0].body_name, "terrain");
   EXPECT_GT(r.crossings[0].depth, 0.01);  // the slope shortens the 0.02 m vertical offset
   EXPECT_LE(r.crossings[0].depth, 0.02);
+}
+
+// Points above a ridge: their nearest point lies on an edge, whose pseudo-normal is
+// the sum of its two triangles' normals. With the operator new of this
+// file (fresh memory filled with -2.3e6 doubles), a sum that started from an uninitialised
+// vector (an Eigen vector's default constructor leaves it so) flagged such points as crossed.
+TEST(WallCrossing, TerrainEdgesOnADirtyHeap) {
+  // A ridge z = -0.3 |x - 7.5| whose crest x = 7.5 is a line of mesh edges, and points above
+  // it: their nearest points lie on those edges (a convex crease, as the noise of a DEM makes).
+  io::SurfaceBody terrain;
+  terrain.name = "terrain";
+  terrain.fluid_side = io::FluidSide::Up;
+  terrain.closed = false;
+  const int n = 30;
+  const double s = 0.5;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      terrain.mesh.vertices.emplace_back(i * s, j * s, -0.3 * std::abs(i * s - 7.5));
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const auto v = static_cast<std::uint32_t>(j * (n + 1) + i), w = v + n + 1;
+      terrain.mesh.triangles.push_back({v, v + 1, w + 1});
+      terrain.mesh.triangles.push_back({v, w + 1, w});
+    }
+  io::SurfaceSet set;
+  set.bodies = {terrain};
+  ParticleSet fluid;
+  std::uint64_t id = 0;
+  for (int j = 1; j + 1 < n; ++j) add(fluid, Vec3(7.5, (j + 0.5) * s, 0.4), id++);
+  const auto r = post::check_wall_crossings(set, fluid);
+  EXPECT_TRUE(r.clean()) << r.crossings.size() << " points above the terrain flagged";
 }
 
 TEST(WallCrossing, FluidCount) {
