@@ -14,7 +14,7 @@ target_sources(sphworks_io PRIVATE src/hdf5_util.cpp src/particle_file.cpp src/s
   src/vtk_writer.cpp)
 
 # --- case files and the parameter table ---
-target_sources(sphworks_io PRIVATE src/parameters.cpp src/case_parameters.cpp src/case_parameters_parts.cpp src/case_file.cpp
+target_sources(sphworks_io PRIVATE src/parameters.cpp src/case_parameters.cpp src/case_parameters_parts.cpp src/case_file.cpp src/froude_scale.cpp
   src/point_list.cpp src/key_record.cpp)
 
 # --- solver outputs: XDMF, CSV series, checkpoints ---

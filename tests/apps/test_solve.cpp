@@ -3,6 +3,7 @@
 #include "sphworks/io/checkpoint_file.hpp"
 #include "sphworks/io/particle_file.hpp"
 #include "block_case.hpp"
+#include "csv_table.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -264,4 +265,36 @@ TEST(SphSolve, SkippingDryCellsChangesNoBit) {
   expect_bit_identical(dir / "c/out/checkpoint.h5", dir / "d/out/checkpoint.h5");
   EXPECT_EQ(sphworks::test::read_text(dir / "a/out/probes.csv"),
             sphworks::test::read_text(dir / "b/out/probes.csv"));
+}
+
+// case.scale (Froude similarity): the SPHERIC `ci` case at half scale, all four stages, gives
+// the same 60 steps as at full scale with times x sqrt(0.5) (to 1e-5: measured 3.5e-6), water
+// heights x 0.5 (to 1e-6 m: measured 1.2e-7 m) and pressures x 0.5 (the same water; only its
+// tiny viscosity does not scale).
+TEST(SphSolve, FroudeScaledCaseIsSimilar) {
+  const auto dir = sphworks::test::scratch_dir();
+  const fs::path c = sphworks::test::source_dir() / "cases/spheric-test2/case.toml";
+  const double l = 0.5;
+  for (const auto& [d, scale] : {std::pair<const char*, double>{"full", 1.0}, {"half", l}}) {
+    const std::string set = " -q " + quote(c) + " --variant ci --set case.scale=" +
+                            std::to_string(scale) + " ";
+    ASSERT_EQ(run(quote(sphworks::test::app("sph-mesh2particles")) + set + "--out-dir " +
+                  quote(dir / d)).exit_code, 0);
+    ASSERT_EQ(run(quote(sphworks::test::app("sph-wall")) + set + "--run-dir " + quote(dir / d))
+                  .exit_code, 0);
+    const auto r = run(solve_exe() + set + "--run-dir " + quote(dir / d) + " --until-step 60");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  const auto full = sphworks::test::read_csv_table(dir / "full/out/probes.csv");
+  const auto half = sphworks::test::read_csv_table(dir / "half/out/probes.csv");
+  ASSERT_EQ(full.rows.size(), half.rows.size());
+  ASSERT_GT(full.rows.size(), 50u);
+  const int t = full.column("time [s]"), h2 = full.column("H2 [m]"), p1 = full.column("P1 [Pa]");
+  for (std::size_t k = 0; k < full.rows.size(); ++k) {
+    const auto &a = full.rows[k], &b = half.rows[k];
+    // The same water's viscosity does not scale: the steps differ by a few parts in 1e6.
+    EXPECT_NEAR(b[t], std::sqrt(l) * a[t], 1e-5 * a[t] + 1e-12) << "row " << k;
+    EXPECT_NEAR(b[h2], l * a[h2], 1e-6) << "row " << k;
+    EXPECT_NEAR(b[p1], l * a[p1], 1e-3 * std::abs(a[p1]) + 1.0) << "row " << k;
+  }
 }

@@ -187,7 +187,9 @@ Mesh2ParticlesResult mesh_to_particles(const io::CaseConfig& c, Log& log,
 
   // Georeferenced cases: everything in the files is relative to the DEM's local origin, so
   // that float fields keep their precision at UTM northings (design §5b).
-  const Vec3 local_origin = dem ? dem->local_origin : Vec3::Zero();
+  // At another Froude scale (case.scale) every absolute point of the case is scaled about the
+  // origin, and so is the DEM's corner (its local vertices scale with geometry.NAME.scale).
+  const Vec3 local_origin = dem ? Vec3(dem->local_origin * c.real("case.scale")) : Vec3::Zero();
   if (dem) {
     for (auto& b : bodies)
       if (b.type != "dem")

@@ -4,6 +4,8 @@
 
 #include "sphworks/core/error.hpp"
 
+#include "froude_scale.hpp"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -403,6 +405,15 @@ void CaseConfig::finish() {
       }
     }
   }
+  // case.scale: the whole case at another Froude scale, applied to the resolved values (set or
+  // defaulted) so that every stage reads the same scaled case (froude_scale.hpp).
+  const ParamValue& scale = values_.at("case.scale").value;
+  const double lambda = std::holds_alternative<std::int64_t>(scale)
+                            ? static_cast<double>(std::get<std::int64_t>(scale))
+                            : std::get<double>(scale);
+  if (lambda != 1)
+    for (auto& [key, e] : values_)
+      if (const ParamSpec* spec = table_.find(key)) detail::froude_scale(key, *spec, lambda, e.value);
   read_->clear();  // what loading looked at is no stage's reading
 }
 

@@ -23,6 +23,13 @@ void case_section(ParameterTable& t) {
             .defaults_to("\"\""));
   t.add(P("case.description", T::String, "", "Free text describing the case, for the run manifest.")
             .defaults_to("\"\""));
+  t.add(P("case.scale", T::Real, "",
+          "Froude scale of the run against the case as written (e.g. 0.05 for a 1:20 model of a "
+          "prototype case): every absolute length, the geometries' scale and translation and "
+          "dr x this; times and velocities x its square root; areas x its square; discharges "
+          "x its 5/2 power. Gravity, rho0, nu, angles and multiples of dr stay.")
+            .above(0)
+            .defaults_to("1"));
 }
 
 void lattice_section(ParameterTable& t) {

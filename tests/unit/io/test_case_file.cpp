@@ -6,6 +6,7 @@
 #include <test_support.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 
 namespace fs = std::filesystem;
@@ -474,4 +475,43 @@ TEST(CaseFileDocs, ReferenceIsCurrent) {
     FAIL() << "docs/case-file.md is out of date: replace the text between the markers with "
            << out.string();
   }
+}
+
+// case.scale: a 1:20 model of a prototype case. Absolute lengths, the geometry's transform and
+// the points inside text keys scale by 0.05; times and velocities by sqrt(0.05); areas, a
+// discharge by their powers; own-frame sizes, gravity, nu, angles, multiples of dr and
+// wall-clock settings do not.
+TEST(CaseFile, FroudeScaleOfTheWholeCase) {
+  const std::string text =
+      "[lattice]\ndr = 0.4\norigin = [10, 20, 30]\nclearance = 0.25\n"
+      "[fluid]\nnu = 1e-6\n"
+      "[geometry.dam]\ntype = \"box\"\nrole = \"solid\"\nmin = [0, 0, 0]\nmax = [2, 2, 2]\n"
+      "translate = [100, 0, 50]\nlayer_spacing = 0.8\n"
+      "[solver]\nt_end = 16\nc0 = 150\n"
+      "[inflow.in]\ntype = \"velocity\"\npolygon = \"0,0,0; 0,2,0; 0,2,-1.5\"\ndischarge = 20\n"
+      "surface_area = 60\n"
+      "[output]\ninterval = 0.2\n";
+  const auto f = write_case(text);
+  const auto plain = CaseConfig::load(f);
+  const auto model = CaseConfig::load(f, "", {"case.scale=0.05"});
+  const double l = 0.05, sl = std::sqrt(l);
+  EXPECT_DOUBLE_EQ(model.real("lattice.dr"), 0.4 * l);
+  EXPECT_TRUE(model.vec3("lattice.origin").isApprox(Vec3(10, 20, 30) * l, 1e-15));
+  EXPECT_DOUBLE_EQ(model.real("lattice.clearance"), 0.25);  // in dr
+  EXPECT_DOUBLE_EQ(model.real("fluid.nu"), 1e-6);            // the same water
+  EXPECT_EQ(model.vec3("fluid.gravity"), plain.vec3("fluid.gravity"));
+  EXPECT_EQ(model.vec3("geometry.dam.max"), Vec3(2, 2, 2));  // own frame: scaled by `scale`
+  EXPECT_DOUBLE_EQ(model.real("geometry.dam.scale"), l);
+  EXPECT_TRUE(model.vec3("geometry.dam.translate").isApprox(Vec3(100, 0, 50) * l, 1e-15));
+  EXPECT_DOUBLE_EQ(model.real("geometry.dam.layer_spacing"), 0.8 * l);
+  EXPECT_DOUBLE_EQ(model.real("solver.t_end"), 16 * sl);
+  EXPECT_DOUBLE_EQ(model.real("solver.c0"), 150 * sl);
+  EXPECT_DOUBLE_EQ(model.real("output.interval"), 0.2 * sl);
+  EXPECT_DOUBLE_EQ(model.real("output.progress_interval"), plain.real("output.progress_interval"));
+  EXPECT_DOUBLE_EQ(model.real("inflow.in.discharge"), 20 * l * l * sl);
+  EXPECT_DOUBLE_EQ(model.real("inflow.in.surface_area"), 60 * l * l);
+  EXPECT_EQ(model.string("inflow.in.polygon"), "0,0,0; 0,0.10000000000000001,0; 0,0.10000000000000001,-0.075000000000000011");
+  // Unscaled, nothing moves.
+  EXPECT_DOUBLE_EQ(plain.real("lattice.dr"), 0.4);
+  EXPECT_EQ(plain.string("inflow.in.polygon"), "0,0,0; 0,2,0; 0,2,-1.5");
 }

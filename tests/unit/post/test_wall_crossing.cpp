@@ -15,6 +15,9 @@ using post::FeatureKind;
 
 // Every allocation of this test program starts dirty (bytes 0xc1: doubles of about -2.3e6), so
 // that a value read before it is written shows (the edge pseudo-normals of the terrain test).
+// GCC's -Wmismatched-new-delete cannot see that this operator new is malloc-based.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t n) {
   void* p = std::malloc(n ? n : 1);
   if (!p) throw std::bad_alloc();
@@ -23,6 +26,7 @@ void* operator new(std::size_t n) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace {
 
@@ -79,6 +83,26 @@ const post::Crossing* find(const post::CrossingReport& r, std::uint64_t id) {
 
 void expect_near(const Vec3& a, const Vec3& b, double tol) {
   EXPECT_LE((a - b).norm(), tol) << a.transpose() << " vs " << b.transpose();
+}
+
+/// A DEM-like terrain z = h(x, y) on an n x n grid of spacing s, triangles wound with normals up.
+template <class H>
+io::SurfaceSet heightfield(int n, double s, H h) {
+  io::SurfaceBody terrain;
+  terrain.name = "terrain";
+  terrain.fluid_side = io::FluidSide::Up;
+  terrain.closed = false;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) terrain.mesh.vertices.emplace_back(i * s, j * s, h(i * s, j * s));
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const auto v = static_cast<std::uint32_t>(j * (n + 1) + i), w = v + n + 1;
+      terrain.mesh.triangles.push_back({v, v + 1, w + 1});
+      terrain.mesh.triangles.push_back({v, w + 1, w});
+    }
+  io::SurfaceSet set;
+  set.bodies = {terrain};
+  return set;
 }
 
 }  // namespace
@@ -174,24 +198,9 @@ TEST(WallCrossing, ClosedContainerUsesTheInvertedInsideTest) {
 }
 
 TEST(WallCrossing, TerrainCatchesAParticleBelowIt) {
-  // A DEM-like heightfield z = h(x, y) on [0, 2]^2, triangles wound with normals up.
+  // A DEM-like heightfield z = h(x, y) on [0, 2]^2.
   const auto h = [](double x, double y) { return 0.2 * std::sin(2 * x) + 0.1 * std::cos(3 * y); };
-  io::SurfaceBody terrain;
-  terrain.name = "terrain";
-  terrain.fluid_side = io::FluidSide::Up;
-  terrain.closed = false;
-  const int n = 40;
-  const double s = 2.0 / n;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) terrain.mesh.vertices.emplace_back(i * s, j * s, h(i * s, j * s));
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const auto v = static_cast<std::uint32_t>(j * (n + 1) + i), w = v + n + 1;
-      terrain.mesh.triangles.push_back({v, v + 1, w + 1});
-      terrain.mesh.triangles.push_back({v, w + 1, w});
-    }
-  io::SurfaceSet set;
-  set.bodies = {terrain};
+  const io::SurfaceSet set = heightfield(40, 2.0 / 40, h);
   ParticleSet fluid;
   std::uint64_t id = 0;
   for (double x = 0.05; x < 2; x += 0.1)
@@ -214,23 +223,10 @@ TEST(WallCrossing, TerrainCatchesAParticleBelowIt) {
 TEST(WallCrossing, TerrainEdgesOnADirtyHeap) {
   // A ridge z = -0.3 |x - 7.5| whose crest x = 7.5 is a line of mesh edges, and points above
   // it: their nearest points lie on those edges (a convex crease, as the noise of a DEM makes).
-  io::SurfaceBody terrain;
-  terrain.name = "terrain";
-  terrain.fluid_side = io::FluidSide::Up;
-  terrain.closed = false;
   const int n = 30;
   const double s = 0.5;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i)
-      terrain.mesh.vertices.emplace_back(i * s, j * s, -0.3 * std::abs(i * s - 7.5));
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const auto v = static_cast<std::uint32_t>(j * (n + 1) + i), w = v + n + 1;
-      terrain.mesh.triangles.push_back({v, v + 1, w + 1});
-      terrain.mesh.triangles.push_back({v, w + 1, w});
-    }
-  io::SurfaceSet set;
-  set.bodies = {terrain};
+  const io::SurfaceSet set =
+      heightfield(n, s, [](double x, double) { return -0.3 * std::abs(x - 7.5); });
   ParticleSet fluid;
   std::uint64_t id = 0;
   for (int j = 1; j + 1 < n; ++j) add(fluid, Vec3(7.5, (j + 0.5) * s, 0.4), id++);
