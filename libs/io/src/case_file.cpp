@@ -407,10 +407,7 @@ void CaseConfig::finish() {
   }
   // case.scale: the whole case at another Froude scale, applied to the resolved values (set or
   // defaulted) so that every stage reads the same scaled case (froude_scale.hpp).
-  const ParamValue& scale = values_.at("case.scale").value;
-  const double lambda = std::holds_alternative<std::int64_t>(scale)
-                            ? static_cast<double>(std::get<std::int64_t>(scale))
-                            : std::get<double>(scale);
+  const double lambda = real("case.scale");  // the read is forgotten just below
   if (lambda != 1)
     for (auto& [key, e] : values_)
       if (const ParamSpec* spec = table_.find(key)) detail::froude_scale(key, *spec, lambda, e.value);

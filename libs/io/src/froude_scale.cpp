@@ -57,19 +57,12 @@ double froude_factor(const std::string& key, const std::string& unit, double lam
   return 1;  // "", "deg", "dr", "kg/m^3", "m/s^2" (gravity), "m^2/s" (the same fluid's nu)
 }
 
-bool froude_scale(const std::string& key, const ParamSpec& spec, double lambda, ParamValue& v) {
+void froude_scale(const std::string& key, const ParamSpec& spec, double lambda, ParamValue& v) {
   const double f = froude_factor(key, spec.unit, lambda);
-  if (f == 1) return false;
-  if (auto* d = std::get_if<double>(&v)) {
-    *d *= f;
-  } else if (auto* x = std::get_if<Vec3>(&v)) {
-    *x *= f;
-  } else if (auto* s = std::get_if<std::string>(&v)) {
-    *s = scale_numbers(*s, f);
-  } else {
-    return false;
-  }
-  return true;
+  if (f == 1) return;
+  if (auto* d = std::get_if<double>(&v)) *d *= f;
+  else if (auto* x = std::get_if<Vec3>(&v)) *x *= f;
+  else if (auto* s = std::get_if<std::string>(&v)) *s = scale_numbers(*s, f);
 }
 
 }  // namespace sphworks::io::detail

@@ -16,7 +16,7 @@ namespace sphworks::io::detail {
 double froude_factor(const std::string& key, const std::string& unit, double lambda);
 
 /// v scaled in place by the key's factor; in a text value (a point or a polyline "x,y,z; ...")
-/// every number is scaled. Returns false when the key does not scale.
-bool froude_scale(const std::string& key, const ParamSpec& spec, double lambda, ParamValue& v);
+/// every number is scaled.
+void froude_scale(const std::string& key, const ParamSpec& spec, double lambda, ParamValue& v);
 
 }  // namespace sphworks::io::detail

@@ -36,17 +36,15 @@ class ActiveCells {
     const auto cs = grid.cell_start();
     const std::size_t nc = grid.num_cells(), np = grid.num_sorted();
     particle_.resize(np);
-    for (std::size_t i = 0; i < np; ++i) particle_[i] = is_wet(i) ? 1 : 0;
-    wet_.assign(nc, 0);
+    wet_.resize(nc);
     near_.assign(nc, 0);
     wet_list_.clear();
-    for (std::size_t c = 0; c < nc; ++c)
-      for (std::size_t i = cs[c]; i < cs[c + 1]; ++i)
-        if (particle_[i]) {
-          wet_[c] = 1;
-          wet_list_.push_back(c);
-          break;
-        }
+    for (std::size_t c = 0; c < nc; ++c) {
+      std::uint8_t any = 0;
+      for (std::size_t i = cs[c]; i < cs[c + 1]; ++i) any |= particle_[i] = is_wet(i) ? 1 : 0;
+      wet_[c] = any;
+      if (any) wet_list_.push_back(c);
+    }
     mark_near(grid);
   }
 
@@ -54,7 +52,6 @@ class ActiveCells {
   bool wet_particle(std::size_t i) const { return particle_[i] != 0; }
   bool near(std::size_t c) const { return near_[c] != 0; }
   const std::uint8_t* wet_mask() const { return wet_.data(); }
-  const std::uint8_t* near_mask() const { return near_.data(); }
   std::size_t wet_cells() const { return wet_list_.size(); }
   /// Cells the grid had when this was built (a loop checks it against its grid).
   std::size_t num_cells() const { return wet_.size(); }

@@ -228,14 +228,19 @@ inline void half_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, co
   const bool own_wet = !active || active->wet(own);
   Range ranges[kMaxHalfRanges], wet_ranges[kMaxHalfRanges];
   const int nr = own_wet ? half_stencil(g, cs, i0, i1, i2, ranges) : 0;
-  const int nw = active ? half_stencil(g, cs, i0, i1, i2, wet_ranges, active->wet_mask()) : 0;
-  if (!own_wet && nw == 0) return;
+  // The wet-only stencil, built when the first dry particle needs it (a dry cell: now).
+  int nw = -1;
+  const auto wet_stencil = [&] {
+    if (nw < 0) nw = half_stencil(g, cs, i0, i1, i2, wet_ranges, active->wet_mask());
+    return nw;
+  };
+  if (!own_wet && wet_stencil() == 0) return;
   const Vec3 zero = Vec3::Zero();
   for (std::size_t a = a0; a < a1; ++a) {
     const Vec3 xa = pos[a];
     if (own_wet) pairs_in_range<false, false>(pos, a, xa, a + 1, a1, zero, R2, f);
     if (!active || active->wet_particle(a)) pairs_in_ranges(pos, a, xa, ranges, nr, R2, f);
-    else pairs_in_ranges(pos, a, xa, wet_ranges, nw, R2, f);
+    else pairs_in_ranges(pos, a, xa, wet_ranges, wet_stencil(), R2, f);
   }
 }
 
