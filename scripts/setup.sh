@@ -43,7 +43,9 @@ packages=(
 install_packages() {
   local missing=()
   for p in "${packages[@]}"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+    local status
+    status="$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)"
+    [ "$status" = "install ok installed" ] || missing+=("$p")
   done
   if [ ${#missing[@]} -eq 0 ]; then
     echo "setup: all ${#packages[@]} Debian packages already installed"
@@ -79,10 +81,10 @@ case "$action" in
     echo
     echo "Ten slowest tests:"
     grep -E '^ *[0-9]+/[0-9]+ Test +#[0-9]+:' "$log" \
-      | sed -E 's/.*Test +#[0-9]+: ([^ ]+) .* ([0-9.]+) sec.*/\2 \1/' | sort -rn | head -10 \
-      | awk '{printf "  %8.2f s  %s\n", $1, $2}'
+      | sed -E 's/.*Test +#[0-9]+: ([^ ]+) .* ([0-9.]+) sec.*/\2 \1/' | sort -rn \
+      | awk 'NR <= 10 {printf "  %8.2f s  %s\n", $1, $2}' || true
     echo
-    grep -E 'tests passed|tests failed out of' "$log" | tail -1
+    grep -E 'tests passed|tests failed out of' "$log" | tail -1 || true
     exit "$rc"
     ;;
   run)
