@@ -18,7 +18,7 @@ target_sources(sphworks_solver PRIVATE src/open_boundary_settings.cpp src/inflow
 
 # --- ISPH: the projection scheme, its pressure Poisson solve through hypre (BiCGSTAB with
 # BoomerAMG or Jacobi), the MPI session it needs ---
-target_sources(sphworks_solver PRIVATE src/isph.cpp src/ppe_solver.cpp src/mpi_session.cpp)
+target_sources(sphworks_solver PRIVATE src/isph.cpp src/isph_ranks.cpp src/ppe_solver.cpp src/mpi_session.cpp)
 
 # --- across MPI ranks: the schemes' side of the decomposition (exchange, balance, agreement) ---
 target_sources(sphworks_solver PRIVATE src/distribution.cpp)

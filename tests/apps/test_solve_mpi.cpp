@@ -1,7 +1,7 @@
 // sph-solve under mpiexec (issue 5): an error on one rank stops every rank with that rank's
 // message (printed once, no hang, the checkpoint of the last good state written by all), open
-// faces delete across ranks as on one, ISPH is refused on several ranks. Small cases, one thread
-// per rank.
+// faces delete across ranks as on one, periodic images across ranks. Small cases, one thread per
+// rank. (ISPH across ranks: tests/validation/test_mpi_spheric.cpp.)
 #include "sphworks/io/checkpoint_file.hpp"
 #include "block_case.hpp"
 #include "test_support.hpp"
@@ -79,15 +79,6 @@ TEST(SphSolveMpi, OpenFaceDeletesAsOnOneRank) {
     ASSERT_NE(it, pa.end());
     EXPECT_EQ(it->second, b.particles.particles.position[i]);
   }
-}
-
-TEST(SphSolveMpi, IsphIsRefusedOnSeveralRanks) {
-  const auto dir = sphworks::test::scratch_dir();
-  const auto c = block_run(dir, Vec3::Zero(), "");
-  const auto r = run(mpi_solve(2, dir, c, "--set solver.scheme=isph"));
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_EQ(count(r.output, "error:"), 1u) << r.output;
-  EXPECT_NE(r.output.find("one MPI rank so far"), std::string::npos) << r.output;
 }
 
 namespace {

@@ -50,3 +50,10 @@ add_test(NAME bench_mpi_scaling
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_mpi_scaling.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench_mpi_scaling PROPERTIES LABELS bench TIMEOUT 7200)
+
+# ISPH at the paper's spacing on 1 rank x 2 threads and 2 ranks x 1 thread: seconds per step,
+# the pressure solve's share, the projected time of the paper's 6 s (issue 6).
+add_test(NAME bench_isph_paper
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_isph_paper.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_isph_paper PROPERTIES LABELS bench TIMEOUT 3600)

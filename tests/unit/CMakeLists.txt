@@ -90,6 +90,15 @@ sphworks_test(test_solver_ppe SOURCES solver/test_ppe_solver.cpp
 # --- solver: ISPH's pressure equation and projection on lattices (assembly, hypre, corrector) ---
 sphworks_test(test_solver_isph SOURCES solver/test_isph_projection.cpp
   LIBS sphworks::solver sphworks_hypre MPI::MPI_CXX)
+# --- solver: ISPH's exchanges across ranks (rows, residual, remote parents), on 1 and 3 ranks ---
+sphworks_test(test_solver_isph_ranks SOURCES solver/test_isph_ranks.cpp
+  LIBS sphworks::solver MPI::MPI_CXX)
+target_include_directories(test_solver_isph_ranks PRIVATE ${PROJECT_SOURCE_DIR}/libs/solver/src)
+add_test(NAME test_solver_isph_ranks_3_ranks
+  COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 3
+          $<TARGET_FILE:test_solver_isph_ranks>)
+set_tests_properties(test_solver_isph_ranks_3_ranks PROPERTIES LABELS unit TIMEOUT 120
+  ENVIRONMENT OMP_NUM_THREADS=1)
 # The same solver tests on 2 ranks (a distributed row block per rank): mpiexec, as root with
 # --allow-run-as-root, and --oversubscribe so that it also runs where fewer cores are free.
 add_test(NAME test_solver_ppe_2_ranks

@@ -42,12 +42,12 @@ add_dependencies(test_validation_isph_seed sph-mesh2particles sph-wall sph-solve
 
 # --- sph-solve across MPI ranks: the same particles on 1, 2, 4 ranks, restart on 3 (SPHERIC ci) ---
 sphworks_test(test_validation_mpi SOURCES test_mpi_spheric.cpp
-  LIBS sphworks::io sphworks_hdf5 LABELS validation TIMEOUT 1200)
+  LIBS sphworks::solver sphworks::io sphworks_hdf5 LABELS validation TIMEOUT 1200)
 target_compile_definitions(test_validation_mpi PRIVATE SPHWORKS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(test_validation_mpi sph-mesh2particles sph-wall sph-solve)
 # The probes to t = 1.0 s on 1, 2 and 4 ranks (H2, H4 within 1 mm, P1 within 5 %): label `long`.
 sphworks_test(test_validation_mpi_long SOURCES test_mpi_spheric.cpp
-  LIBS sphworks::io sphworks_hdf5 LABELS long TIMEOUT 3600)
+  LIBS sphworks::solver sphworks::io sphworks_hdf5 LABELS long TIMEOUT 3600)
 target_compile_definitions(test_validation_mpi_long PRIVATE SPHWORKS_MPIEXEC="${MPIEXEC_EXECUTABLE}"
                            SPHWORKS_MPI_LONG)
 add_dependencies(test_validation_mpi_long sph-mesh2particles sph-wall sph-solve)

@@ -5,20 +5,34 @@
 // exercised the machinery (migrations, fluid ghosts, fluid on every rank) and the load balance
 // (at least one rebalance, modelled max/mean work <= 1.15 after each). One OpenMP thread per
 // rank: on 2 cores, 4 oversubscribed ranks already run several times slower.
+// ISPH across ranks (issue 6): the particles of 2 and 4 ranks within 1e-8 m of 1 rank's after
+// 50 steps, and the pressure that 2 and 4 ranks solve put into the 1-rank matrix of the first
+// step (assembled here, in this process) leaves a relative residual <= 10x the tolerance 1e-12.
 // Built twice (tests/validation/CMakeLists.txt): the 200-step comparisons (CI, ~2.5 min here),
 // and with SPHWORKS_MPI_LONG the probes to t = 1.0 s on 1, 2, 4 ranks (label `long`: ~13 min
 // on 2 cores).
+#include "sphworks/core/log.hpp"
+#include "sphworks/io/case_file.hpp"
 #include "sphworks/io/checkpoint_file.hpp"
+#include "sphworks/io/particle_file.hpp"
+#include "sphworks/io/surface_file.hpp"
+#include "sphworks/solver/isph.hpp"
+#include "sphworks/solver/mpi_session.hpp"
+#include "sphworks/solver/settings.hpp"
+#include "sphworks/sph/csr_matrix.hpp"
 #include "csv_table.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using sphworks::test::quote;
@@ -60,7 +74,7 @@ std::map<std::uint64_t, sphworks::Vec3> positions(const fs::path& dir) {
 }
 
 // Largest distance between the same particle in two runs; every id must be in both.
-double max_distance(const fs::path& a, const fs::path& b) {
+[[maybe_unused]] double max_distance(const fs::path& a, const fs::path& b) {
   const auto pa = positions(a), pb = positions(b);
   EXPECT_EQ(pa.size(), pb.size());
   double worst = 0;
@@ -81,7 +95,7 @@ struct Machinery {
   double worst_after = -1;
 };
 
-Machinery machinery(const std::string& log, int ranks) {
+[[maybe_unused]] Machinery machinery(const std::string& log, int ranks) {
   Machinery m;
   const std::string key = "across " + std::to_string(ranks) + " ranks: ";
   const auto at = log.find(key);
@@ -110,7 +124,7 @@ void prepare_inputs(const fs::path& base) {
 }
 
 // The probe series of two runs, row by row: the largest difference of each column.
-double largest_probe_difference(const fs::path& a, const fs::path& b) {
+[[maybe_unused]] double largest_probe_difference(const fs::path& a, const fs::path& b) {
   const Csv x = read_csv(a / "out/probes.csv"), y = read_csv(b / "out/probes.csv");
   EXPECT_EQ(x.rows.size(), y.rows.size());
   EXPECT_GT(x.rows.size(), 100u);
@@ -163,6 +177,92 @@ TEST(MpiSpheric, SameParticlesOnOneTwoFourRanksAndARestartOnThree) {
   std::cout << "2 ranks to step 100, then 3: largest distance to the 2-rank run " << d << " m\n";
   EXPECT_LE(d, 1e-9);
 }
+// ISPH: 50 steps of the dam break (dt ~ 0.01 s: the water front is well under way) on 1, 2 and
+// 4 ranks. The pressure solves differ by the solver's tolerance (other partitions, other AMG
+// hierarchies), so the positions agree to round-off of that order, not bit for bit.
+TEST(MpiSpheric, IsphSameParticlesOnOneTwoFourRanks) {
+  const fs::path base = sphworks::test::scratch_dir();
+  ASSERT_NO_FATAL_FAILURE(prepare_inputs(base));
+  const std::string isph = "--set solver.scheme=isph --until-step 50";
+  const fs::path r1 = run_folder(base, "r1");
+  ASSERT_EQ(solve(1, r1, isph, 2).exit_code, 0);
+  for (int n : {2, 4}) {
+    SCOPED_TRACE(std::to_string(n) + " ranks");
+    const fs::path rn = run_folder(base, "r" + std::to_string(n));
+    const auto r = solve(n, rn, isph);
+    ASSERT_EQ(r.exit_code, 0);
+    const double d = max_distance(r1, rn);
+    std::cout << "ISPH, " << n << " ranks: largest distance to the 1-rank run after 50 steps "
+              << d << " m\n";
+    EXPECT_LE(d, 1e-8);
+    const Machinery m = machinery(r.output, n);
+    EXPECT_GE(m.migrations, 1);
+    EXPECT_GE(m.fluid_ghosts, 1);
+    EXPECT_GE(m.min_fluid, 1) << "a rank without fluid";
+  }
+}
+
+// The first step's pressure solved on 2 and 4 ranks, put into the matrix that one rank
+// assembles for the same state (here, through the library), row by row by particle id.
+TEST(MpiSpheric, IsphPressureOfTheRanksSolvesTheOneRankMatrix) {
+  const fs::path base = sphworks::test::scratch_dir();
+  ASSERT_NO_FATAL_FAILURE(prepare_inputs(base));
+  // Negative pressures kept: the snapshot's pressure is then the solution itself.
+  const std::vector<std::string> sets{"solver.scheme=isph", "solver.ppe_tolerance=1e-12",
+                                      "solver.ppe_negative_pressure=keep"};
+  std::string args = "--until-step 1";
+  for (const auto& s : sets) args += " --set " + s;
+  std::map<int, std::map<std::uint64_t, double>> pressure;
+  for (int n : {2, 4}) {
+    const fs::path rn = run_folder(base, "p" + std::to_string(n));
+    ASSERT_EQ(solve(n, rn, args).exit_code, 0);
+    const auto c = sphworks::io::read_checkpoint(rn / "out/checkpoint.h5");
+    const auto& ps = c.particles.particles;
+    for (std::size_t i = 0; i < ps.size(); ++i) pressure[n][ps.id[i]] = ps.pressure[i];
+  }
+
+  // One rank, this process (MPI only now: the mpiexec runs above came first).
+  sphworks::solver::MpiSession mpi;
+  const auto cfg = sphworks::io::CaseConfig::load(kCase, "ci", sets);
+  sphworks::solver::SimState st;
+  auto fluid = sphworks::io::read_particle_file(base / "inputs/fluid.h5");
+  st.particles = std::move(fluid.particles);
+  st.meta = fluid.meta;
+  st.particles.append(sphworks::io::read_particle_file(base / "inputs/walls.h5").particles);
+  sphworks::Vec3 lo = sphworks::Vec3::Constant(INFINITY), hi = -lo;
+  for (const auto& b : sphworks::io::read_surface_file(base / "inputs/surfaces.h5").bodies)
+    for (const sphworks::Vec3& v : b.mesh.vertices) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+  const auto settings = sphworks::solver::resolve_settings(cfg, lo, hi, st.meta.local_origin);
+  sphworks::solver::Isph one(settings, st);
+  std::ostringstream quiet;
+  sphworks::Log log(quiet, sphworks::LogLevel::Error);
+  one.initialise(st, log);
+  one.prepare(st);
+  one.advance(st);
+  const auto& sys = one.system();
+  const double own = sphworks::sph::relative_residual(sys.A, sys.b, one.solution());
+  std::cout << "ISPH first step, 1 rank: " << sys.particle_of.size()
+            << " rows, relative residual of its own solution " << own << "\n";
+  EXPECT_LE(own, 1e-11);
+  for (int n : {2, 4}) {
+    std::vector<double> x(sys.particle_of.size());
+    double dx = 0;
+    for (std::size_t r = 0; r < x.size(); ++r) {
+      const auto it = pressure[n].find(st.particles.id[sys.particle_of[r]]);
+      ASSERT_NE(it, pressure[n].end());
+      x[r] = it->second;
+      dx = std::max(dx, std::abs(x[r] - one.solution()[r]));
+    }
+    const double res = sphworks::sph::relative_residual(sys.A, sys.b, x);
+    std::cout << "ISPH first step, " << n << " ranks' pressure in the 1-rank matrix: relative "
+              << "residual " << res << ", largest difference to 1 rank's " << dx << " Pa\n";
+    EXPECT_LE(res, 1e-11) << n << " ranks";
+  }
+}
+
 #endif
 
 }  // namespace

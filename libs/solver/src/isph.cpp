@@ -1,5 +1,5 @@
 // The ISPH step: prepare (sort, free surface, correction, shifting) and advance (predictor,
-// pressure Poisson solve, corrector, positions). docs/isph.md.
+// pressure Poisson solve, corrector, positions), on one process or across ranks. docs/isph.md.
 #include "sphworks/solver/isph.hpp"
 
 #include "sphworks/core/log.hpp"
@@ -14,6 +14,7 @@
 #include "sphworks/sph/wcsph_terms.hpp"
 
 #include "scheme_common.hpp"
+#include "isph_ranks.hpp"
 #include "step_guards.hpp"
 
 #include <algorithm>
@@ -46,12 +47,18 @@ double lowest_wall(const Settings& s, const SimState& st) {
 
 }  // namespace
 
-Isph::Isph(const Settings& settings, const SimState& initial)
-    : settings_(settings),
-      grid_(detail::grid_box(settings, initial), detail::support_of(settings), 2),
-      ppe_(std::make_unique<PpeSolver>(solver_settings(settings))) {
+Isph::Isph(const Settings& settings, const SimState& initial, Distribution* dist)
+    : settings_(settings), dist_(dist),
+      grid_(dist ? dist->global_box() : detail::grid_box(settings, initial),
+            detail::support_of(settings), 2),
+      ppe_(std::make_unique<PpeSolver>(solver_settings(settings),
+                                       dist ? dist->comm() : MPI_COMM_WORLD)) {
   for (std::int32_t b : initial.particles.body) num_bodies_ = std::max(num_bodies_, b + 1);
   wall_bottom_ = lowest_wall(settings, initial);
+  if (dist_) {
+    num_bodies_ = static_cast<int>(dist_->max(num_bodies_));
+    wall_bottom_ = dist_->min(wall_bottom_);
+  }
 }
 
 Isph::~Isph() = default;
@@ -62,14 +69,23 @@ void Isph::initialise(SimState& st, Log& log) {
   const Vec3 gh = detail::hydrostatic_gravity(settings_);
   const double dr = settings_.dr, g = gh.norm();
   const Vec3 up = detail::up_direction(gh);
-  detail::check_fluid_inside(settings_, ps);
+  if (dist_) dist_->agree([&] { detail::check_fluid_inside(settings_, ps, false); });
+  else detail::check_fluid_inside(settings_, ps);
   double top = -std::numeric_limits<double>::infinity();
-  std::size_t nfluid = 0;
+  std::int64_t nfluid = 0, nall = static_cast<std::int64_t>(ps.size());
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.kind[i] == Kind::Fluid) {
       ++nfluid;
       top = std::max(top, up.dot(ps.position[i]));
     }
+  if (dist_) {
+    top = dist_->max(top);
+    nfluid = dist_->sum(nfluid);
+    nall = dist_->sum(nall);
+    if (nfluid == 0)
+      throw Collective<InputError>("sph-solve: the run has no fluid particle (check the case's "
+                                   "fluid volume and fluid.h5)");
+  }
   const double level = ph.has_hydrostatic_level ? ph.hydrostatic_level : top + 0.5 * dr;
   st.hydrostatic_level = level;
   st.c0 = 0;  // incompressible
@@ -85,27 +101,38 @@ void Isph::initialise(SimState& st, Log& log) {
     ps.pressure[i] = ph.rho0 * g * std::max(level - up.dot(ps.position[i]), 0.0);
   }
   log.info("initial state: rho0 everywhere, hydrostatic pressure below z = ", level, " m (",
-           nfluid, " fluid, ", ps.size() - nfluid, " wall and fictitious particles)");
+           nfluid, " fluid, ", nall - nfluid, " wall and fictitious particles)");
 }
 
 void Isph::prepare(SimState& st) {
   ParticleSet& ps = st.particles;
   const PhysicsSettings& ph = settings_.physics;
-  detail::sort_or_fail(grid_, ps, st.step);
+  // Across ranks: migration, ghosts (one support around the rank's box), canonical order.
+  if (dist_) dist_->exchange(st);
+  else detail::sort_or_fail(grid_, ps, st.step);
+  spatial::CellGrid& grid = active_grid();
   const std::size_t n = ps.size();
+  // Across ranks a parent may be beyond the halo (-1 here): the assembly asks its owner.
   sph::parent_indices(ps, parent_, index_of_id_);
   div_.resize(n);
   surface_.resize(n);
   sph::with_kernel(ph.kernel, settings_.h(), [&](const auto& kernel) {
     if (settings_.isph.marrone) {
       normal_.resize(n);
-      sph::marrone_surface_flags(kernel, grid_, ps, sph::MarroneParams{}, div_, normal_, surface_,
+      sph::marrone_surface_flags(kernel, grid, ps, sph::MarroneParams{}, div_, normal_, surface_,
                                  settings_.threads);
     } else {
       sph::FreeSurfaceParams fp;
       fp.dr = settings_.dr;
       fp.fraction = settings_.isph.surface_fraction;
-      sph::free_surface_flags(kernel, grid_, ps, fp, div_, surface_, settings_.threads);
+      sph::free_surface_flags(kernel, grid, ps, fp, div_, surface_, settings_.threads);
+    }
+    // Every pass below reads its neighbours' flags: the ghosts get their owners' (whose
+    // neighbourhoods are complete).
+    if (dist_) {
+      dist_->refresh(div_);
+      dist_->refresh(surface_);
+      if (settings_.isph.marrone) dist_->refresh(normal_);
     }
     const bool hydrostatic = settings_.isph.hydrostatic_consistency;
     // Inflow buffer particles (solver/inflow.hpp) are Dirichlet rows at their prescribed
@@ -118,7 +145,8 @@ void Isph::prepare(SimState& st) {
       }
     if (settings_.isph.gradient == PressureGradient::Corrected) {
       kgc_.resize(n);
-      sph::kernel_correction(kernel, grid_, ps, kgc_, {}, settings_.threads);
+      sph::kernel_correction(kernel, grid, ps, kgc_, {}, settings_.threads);
+      if (dist_) dist_->refresh(kgc_);
     }
     if (hydrostatic) {
       // The hydrostatic gradient rho0 g stands for the pressure gradient in the consistency
@@ -131,7 +159,7 @@ void Isph::prepare(SimState& st) {
       if (!settings_.isph.marrone) {
         void_.assign(n, Vec3::Zero());
         spatial::for_each_neighbour(
-            grid_, std::span<const Vec3>(ps.position), kernel.support(),
+            grid, std::span<const Vec3>(ps.position), kernel.support(),
             [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
               if (kind[a] != Kind::Fluid || !(r2 > 0)) return;
               const double r = std::sqrt(r2);
@@ -146,12 +174,15 @@ void Isph::prepare(SimState& st) {
         const double vn = nv.norm();
         if (vn > 0) p_dir_[i] = std::max(0.0, -0.5 * settings_.dr * G.dot(nv / vn));
       }
-    } else if (has_buffer_) {
+    } else if (has_buffer_ || dist_) {
       p_dir_.assign(n, 0.0);
     }
     if (has_buffer_)
       for (std::size_t i = 0; i < n; ++i)
         if (ps.flags[i] & flag::kBuffer) p_dir_[i] = ps.pressure[i];
+    // The surface values from the owners' normals (a ghost's void sum is partial); every rank
+    // refreshes, with or without values of its own.
+    if (dist_) dist_->refresh(p_dir_);
     if (ph.shifting) {
       // Skillen et al. 2013 with Lind's free-surface treatment, as in WCSPH (docs/wcsph.md),
       // with the previous step's dt.
@@ -162,7 +193,7 @@ void Isph::prepare(SimState& st) {
       sp.A = ph.shifting_coefficient;
       sp.dt = st.dt > 0 ? st.dt : settings_.time.dt_fixed;
       if (sp.dt > 0)
-        sph::shifting(kernel, grid_, ps, sp, surface_, {}, shift_, shift_ws_, settings_.threads);
+        sph::shifting(kernel, grid, ps, sp, surface_, {}, shift_, shift_ws_, settings_.threads);
       else
         std::fill(shift_.begin(), shift_.end(), Vec3::Zero());
     }
@@ -201,6 +232,79 @@ double Isph::time_step(const SimState& st, StepInfo& info) const {
   return settings_.time.cfl * dt;
 }
 
+template <class K>
+void Isph::solve_pressure(const K& kernel, const SimState& st, StepInfo& info,
+                          const sph::PpeParams& pp, const sph::PpeConsistency& lin) {
+  const ParticleSet& ps = st.particles;
+  const std::size_t n = ps.size();
+  const int threads = settings_.threads;
+  spatial::CellGrid& grid = active_grid();
+  // Rows: this rank's fluid and wall particles, numbered after the lower ranks' rows.
+  std::int64_t own_rows = 0;
+  for (std::size_t i = 0; i < n; ++i) own_rows += ps.kind[i] != Kind::Fictitious && !ghost(i);
+  const detail::RowBlocks blocks(dist_ ? dist_->comm() : MPI_COMM_SELF, own_rows);
+  std::span<const std::uint8_t> ghost_flags;
+  if (dist_) ghost_flags = dist_->ghost();
+  sph::ppe_rows(kernel, grid, ps, surface_, sys_, blocks.first(), threads, ghost_flags);
+  if (dist_) {
+    // A ghost's row and role are its owner's (a ghost wall's wetness is decided where its
+    // neighbourhood is complete); then the parents' links, from the ranks that hold them.
+    dist_->refresh(sys_.row_of);
+    dist_->refresh(sys_.role);
+  }
+  sph::ppe_links(ps, pp, parent_, lin.dirichlet, sys_);
+  if (dist_) {
+    detail::link_remote_parents(dist_->comm(), ps, ghost_flags, parent_, lin.dirichlet, pp, sys_);
+    dist_->refresh(sys_.link);
+  }
+  sph::ppe_entries(kernel, grid, ps, pp, u_star_, sys_, blocks.total(), threads, lin);
+
+  // Solved from the last pressure.
+  const std::size_t rows = sys_.particle_of.size();
+  x_.resize(rows);
+  for (std::size_t r = 0; r < rows; ++r) x_[r] = ps.pressure[sys_.particle_of[r]];
+  const PpeSolveReport rep = ppe_->solve(sys_.A, sys_.b, x_);
+  info.ppe_iterations = rep.iterations;
+  info.ppe_residual = dist_ ? detail::relative_residual_across(blocks, sys_.A, sys_.b, x_)
+                            : sph::relative_residual(sys_.A, sys_.b, x_);
+  info.ppe_setup_seconds = rep.setup_seconds;
+  info.ppe_solve_seconds = rep.solve_seconds;
+  info.ppe_rows = static_cast<std::size_t>(blocks.total());
+  info.ppe_surface = dist_ ? static_cast<std::size_t>(dist_->sum(std::int64_t(sys_.dirichlet)))
+                           : sys_.dirichlet;
+  // The solver's own residual is a recurrence; the recomputed one decides (a little slack for
+  // the rounding of the recomputation). Both are global: every rank stops alike.
+  if (!rep.converged || !(info.ppe_residual <= 10 * settings_.isph.tolerance)) {
+    std::ostringstream o;
+    o << "step " << st.step << ", t = " << st.time << " s: the pressure Poisson solve did not "
+      << "converge (" << rep.iterations << " iterations, relative residual "
+      << info.ppe_residual << " > solver.ppe_tolerance " << settings_.isph.tolerance
+      << "): raise solver.ppe_max_iterations, or check the flow (a blow-up shows as a huge "
+         "source)";
+    throw GuardFailure(o.str(), st.step, 0);
+  }
+  if (!dist_) {
+    sph::scatter_pressure(sys_, pp, x_, p_new_);
+    return;
+  }
+  // The storage's pressure: own rows from x, the ghosts' rows and the parents on other ranks
+  // from their owners' solution.
+  std::vector<std::int64_t> remote;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t r = sys_.row_of[i] >= 0 ? sys_.row_of[i] : sys_.link[i].row;
+    if (r >= 0 && !blocks.mine(r)) remote.push_back(r);
+  }
+  std::sort(remote.begin(), remote.end());
+  remote.erase(std::unique(remote.begin(), remote.end()), remote.end());
+  std::vector<double> remote_x;
+  blocks.values_at(x_, remote, remote_x);
+  sph::scatter_pressure_by_row(sys_, pp, std::span<double>(p_new_), [&](std::int64_t r) {
+    if (blocks.mine(r)) return x_[static_cast<std::size_t>(r - blocks.first())];
+    const auto it = std::lower_bound(remote.begin(), remote.end(), r);
+    return remote_x[static_cast<std::size_t>(it - remote.begin())];
+  });
+}
+
 StepInfo Isph::advance(SimState& st) {
   ParticleSet& ps = st.particles;
   const PhysicsSettings& ph = settings_.physics;
@@ -208,13 +312,19 @@ StepInfo Isph::advance(SimState& st) {
   const double h = settings_.h(), rho0 = ph.rho0;
   const int threads = settings_.threads;
   const Vec3 g = ph.gravity;
+  spatial::CellGrid& grid = active_grid();
   StepInfo info;
   const auto buffer = [&](std::size_t i) { return (ps.flags[i] & flag::kBuffer) != 0; };
   for (std::size_t i = 0; i < n; ++i)
-    if (ps.kind[i] == Kind::Fluid) info.max_speed = std::max(info.max_speed, ps.velocity[i].norm());
+    if (ps.kind[i] == Kind::Fluid && !ghost(i))
+      info.max_speed = std::max(info.max_speed, ps.velocity[i].norm());
+  if (dist_) info.max_speed = dist_->max(info.max_speed);
   info.dt = time_step(st, info);
   const double dt = info.dt;
-  detail::check_time_step(settings_, st, info, "max |u| = " + std::to_string(info.max_speed) + " m/s");
+  guarded([&] {
+    detail::check_time_step(settings_, st, info,
+                            "max |u| = " + std::to_string(info.max_speed) + " m/s");
+  });
 
   visc_acc_.assign(n, Vec3::Zero());
   force_.resize(n);  // pressure_gradient() writes every entry
@@ -234,7 +344,7 @@ StepInfo Isph::advance(SimState& st) {
     // Predictor (eq. 22): the laminar term and, for the wall constraint, the nearest wall
     // particles of each fluid particle.
     spatial::for_each_neighbour(
-        grid_, std::span<const Vec3>(ps.position), R,
+        grid, std::span<const Vec3>(ps.position), R,
         [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
           if (kind[a] != Kind::Fluid || !(r2 > 0)) return;
           if (kind[b] == Kind::Wall)
@@ -249,6 +359,7 @@ StepInfo Isph::advance(SimState& st) {
       u_star_[i] = buffer(i)                ? u[i]
                    : kind[i] == Kind::Fluid ? Vec3(u[i] + dt * (g + visc_acc_[i]))
                                             : Vec3(u[i] + dt * g);
+    if (dist_) dist_->refresh(u_star_);  // a ghost's viscous sum is partial
 
     // Pressure Poisson equation (eq. 23), solved from the last pressure.
     sph::PpeParams pp{rho0, dt, g, settings_.isph.extrapolated_walls};
@@ -257,32 +368,7 @@ StepInfo Isph::advance(SimState& st) {
       lin = {Vec3(rho0 * detail::hydrostatic_gravity(settings_)), p_dir_};
     else if (has_buffer_)
       lin.dirichlet = p_dir_;
-    sph::assemble_ppe(kernel, grid_, ps, pp, u_star_, surface_, parent_, sys_, threads, lin);
-    const std::size_t rows = sys_.particle_of.size();
-    x_.resize(rows);
-    for (std::size_t r = 0; r < rows; ++r) {
-      const std::size_t i = sys_.particle_of[r];
-      x_[r] = ps.pressure[i];
-    }
-    const PpeSolveReport rep = ppe_->solve(sys_.A, sys_.b, x_);
-    info.ppe_iterations = rep.iterations;
-    info.ppe_residual = sph::relative_residual(sys_.A, sys_.b, x_);
-    info.ppe_setup_seconds = rep.setup_seconds;
-    info.ppe_solve_seconds = rep.solve_seconds;
-    info.ppe_rows = rows;
-    info.ppe_surface = sys_.dirichlet;
-    // The solver's own residual is a recurrence; the recomputed one decides (a little slack for
-    // the rounding of the recomputation).
-    if (!rep.converged || !(info.ppe_residual <= 10 * settings_.isph.tolerance)) {
-      std::ostringstream o;
-      o << "step " << st.step << ", t = " << st.time << " s: the pressure Poisson solve did not "
-        << "converge (" << rep.iterations << " iterations, relative residual "
-        << info.ppe_residual << " > solver.ppe_tolerance " << settings_.isph.tolerance
-        << "): raise solver.ppe_max_iterations, or check the flow (a blow-up shows as a huge "
-           "source)";
-      throw GuardFailure(o.str(), st.step, 0);
-    }
-    sph::scatter_pressure(sys_, ps, pp, parent_, x_, p_new_);
+    guarded([&] { solve_pressure(kernel, st, info, pp, lin); });
     // Fluid only: a wall particle above the water line carries the linear extension of the
     // hydrostatic pressure (negative there), which the contact line needs to stay still.
     if (settings_.isph.clamp_negative)
@@ -299,38 +385,56 @@ StepInfo Isph::advance(SimState& st) {
         settings_.isph.gradient == PressureGradient::Symmetric    ? sph::GradientForm::Symmetric
         : settings_.isph.gradient == PressureGradient::Difference ? sph::GradientForm::Difference
                                                                   : sph::GradientForm::Corrected;
-    sph::pressure_gradient(kernel, grid_, ps, rho0, p_new_, form, kgc_, grad_, force_, threads);
+    sph::pressure_gradient(kernel, grid, ps, rho0, p_new_, form, kgc_, grad_, force_, threads);
   });
 
-  for (std::size_t i = 0; i < n; ++i) {
-    if (kind[i] != Kind::Fluid || buffer(i)) {
-      u_new_[i] = u[i];
-      continue;
+  guarded([&] {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (kind[i] != Kind::Fluid || buffer(i) || ghost(i)) {
+        u_new_[i] = u[i];
+        continue;
+      }
+      u_new_[i] = u_star_[i] - (dt / rho0) * grad_[i];
+      const double acc = (u_new_[i] - u[i]).norm() / dt;
+      info.max_accel = std::max(info.max_accel, acc);
+      if (!u_new_[i].allFinite()) {
+        std::ostringstream o;
+        o << "step " << st.step << ", t = " << st.time << " s: fluid particle " << ps.id[i]
+          << " at " << detail::position_text(ps.position[i])
+          << " got a non-finite velocity (NaN/Inf in the pressure gradient)";
+        throw GuardFailure(o.str(), st.step, ps.id[i]);
+      }
     }
-    u_new_[i] = u_star_[i] - (dt / rho0) * grad_[i];
-    const double acc = (u_new_[i] - u[i]).norm() / dt;
-    info.max_accel = std::max(info.max_accel, acc);
-    if (!u_new_[i].allFinite()) {
-      std::ostringstream o;
-      o << "step " << st.step << ", t = " << st.time << " s: fluid particle " << ps.id[i]
-        << " at " << detail::position_text(ps.position[i])
-        << " got a non-finite velocity (NaN/Inf in the pressure gradient)";
-      throw GuardFailure(o.str(), st.step, ps.id[i]);
-    }
+  });
+  if (dist_) {
+    info.max_accel = dist_->max(info.max_accel);
+    // Each rank sums its own walls; the sum over ranks is the force (equal to round-off).
+    for (std::size_t i = 0; i < n; ++i)
+      if (ghost(i)) force_[i] = Vec3::Zero();
+    body_force_ = sum_body_forces(ps, force_, num_bodies_);
+    std::vector<double> f(3 * body_force_.size());
+    for (std::size_t b = 0; b < body_force_.size(); ++b)
+      for (int k = 0; k < 3; ++k) f[3 * b + k] = body_force_[b][k];
+    dist_->sum(f);
+    for (std::size_t b = 0; b < body_force_.size(); ++b)
+      body_force_[b] = Vec3(f[3 * b], f[3 * b + 1], f[3 * b + 2]);
+  } else {
+    body_force_ = sum_body_forces(ps, force_, num_bodies_);
   }
-  body_force_ = sum_body_forces(ps, force_, num_bodies_);
 
   // Positions (eq. 16) and the guards, before anything is written.
   leaving_.clear();
   fix_.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (kind[i] != Kind::Fluid || buffer(i)) continue;  // a buffer moves rigidly
-    Vec3 x = ps.position[i] + dt * u_new_[i];
-    if (ph.shifting && !shift_.empty()) x += shift_[i];
-    if (detail::settle_position(settings_, ps, wall_slot_.data() + detail::kWallSlots * i, i, x,
-                                u_new_[i], st.step, st.time, fix_, info.constrained))
-      leaving_.push_back(i);
-  }
+  guarded([&] {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (kind[i] != Kind::Fluid || buffer(i) || ghost(i)) continue;  // a buffer moves rigidly
+      Vec3 x = ps.position[i] + dt * u_new_[i];
+      if (ph.shifting && !shift_.empty()) x += shift_[i];
+      if (detail::settle_position(settings_, ps, wall_slot_.data() + detail::kWallSlots * i, i,
+                                  x, u_new_[i], st.step, st.time, fix_, info.constrained))
+        leaving_.push_back(i);
+    }
+  });
 
   // Commit.
   for (std::size_t i = 0; i < n; ++i) {
@@ -343,8 +447,17 @@ StepInfo Isph::advance(SimState& st) {
   for (const auto& [i, x] : fix_) ps.position[i] = x;
   double left_mass = 0;
   for (std::size_t i : leaving_) left_mass += ps.mass[i];
-  if (!leaving_.empty()) detail::delete_particles(ps, leaving_, keep_);
   st.accel_prev = info.max_accel;
+  if (dist_) {
+    // The ghosts go with the particles that left: the next prepare() exchanges anew.
+    dist_->drop_ghosts(st, leaving_, keep_);
+    std::vector<double> sums{info.constrained * 1.0, leaving_.size() * 1.0, left_mass};
+    dist_->sum(sums);
+    info.constrained = std::llround(sums[0]);
+    detail::finish_step(st, info, static_cast<std::size_t>(std::llround(sums[1])), sums[2], dt);
+    return info;
+  }
+  if (!leaving_.empty()) detail::delete_particles(ps, leaving_, keep_);
   detail::finish_step(st, info, leaving_.size(), left_mass, dt);
   return info;
 }

@@ -255,9 +255,6 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
                                    "re-run sph-mesh2particles and sph-wall with this case"));
   std::optional<Distribution> dist_storage;
   if (par) {
-    if (s.scheme == SchemeName::Isph)  // the same settings on every rank: all throw alike
-      throw Collective<InputError>("sph-solve: solver.scheme = \"isph\" runs on one MPI rank "
-                                   "so far (docs/isph.md); run it without mpiexec, or with -n 1");
     dist_storage.emplace(MPI_COMM_WORLD, s, st);
     dist_storage->set_log(&log);
   }

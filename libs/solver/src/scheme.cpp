@@ -9,12 +9,7 @@ namespace sphworks::solver {
 
 std::unique_ptr<Scheme> make_scheme(const Settings& settings, const SimState& initial,
                                     Distribution* dist) {
-  if (settings.scheme == SchemeName::Isph) {
-    if (dist)
-      throw InputError("sph-solve: solver.scheme = \"isph\" runs on one MPI rank so far "
-                       "(docs/isph.md); run it without mpiexec, or with -n 1");
-    return std::make_unique<Isph>(settings, initial);
-  }
+  if (settings.scheme == SchemeName::Isph) return std::make_unique<Isph>(settings, initial, dist);
   return std::make_unique<Wcsph>(settings, initial, dist);
 }
 

@@ -98,7 +98,7 @@ double projection_ratio(int N, sph::GradientForm form, double alpha = 2.0) {
   const auto rep = solver.solve(sys.A, sys.b, x);
   EXPECT_TRUE(rep.converged) << "N = " << N;
   std::vector<double> p(n);
-  sph::scatter_pressure(sys, ps, pp, parent, x, p);
+  sph::scatter_pressure(sys, pp, x, p);
   std::vector<Eigen::Matrix3d> Lc(n, Eigen::Matrix3d::Identity());
   if (form == sph::GradientForm::Corrected) sph::kernel_correction(kernel, *lat.grid, ps, Lc);
   std::vector<Vec3> grad(n), force(n), u_new(n);
@@ -210,7 +210,7 @@ TEST(IsphProjection, HydrostaticConsistencyMakesStillWaterExact) {
     std::vector<double> x(sys.b.size(), 0.0);
     ASSERT_TRUE(solver.solve(sys.A, sys.b, x).converged);
     std::vector<double> p(n);
-    sph::scatter_pressure(sys, ps, pp, parent, x, p);
+    sph::scatter_pressure(sys, pp, x, p);
     double worst = 0;
     for (std::size_t i = 0; i < n; ++i)
       if (!known[i]) worst = std::max(worst, std::abs(p[i] - kRho0 * g * (H - ps.position[i].z())));

@@ -1,6 +1,7 @@
 #pragma once
-// The ISPH projection scheme of design §5 (eqs 17-24, 16, 27) on one process with OpenMP
-// threads; the pressure Poisson equation through hypre (docs/isph.md).
+// The ISPH projection scheme of design §5 (eqs 17-24, 16, 27) with OpenMP threads, on one
+// process or across MPI ranks (a Distribution, as WCSPH); the pressure Poisson equation through
+// hypre, its rows distributed over the ranks with the particles (docs/isph.md).
 //
 // One step, from the state at t_n:
 //   prepare()  periodic wrap, cell list and canonical (cell, id) order; free-surface flags by
@@ -15,6 +16,7 @@
 //              Nothing is written into the state before every guard has passed (a solve that
 //              does not converge is a guard): GuardFailure leaves the state at t_n.
 // The density stays rho0; walls never move.
+#include "sphworks/solver/distribution.hpp"
 #include "sphworks/solver/scheme.hpp"
 #include "sphworks/sph/ppe.hpp"
 #include "sphworks/sph/shifting.hpp"
@@ -30,24 +32,39 @@ class PpeSolver;
 
 class Isph final : public Scheme {
  public:
-  Isph(const Settings& settings, const SimState& initial);
+  /// dist: across MPI ranks (N > 1), null on one process.
+  Isph(const Settings& settings, const SimState& initial, Distribution* dist = nullptr);
   ~Isph() override;
 
   void initialise(SimState& state, Log& log) override;
   void prepare(SimState& state) override;
   StepInfo advance(SimState& state) override;
-  const spatial::CellGrid& grid() const override { return grid_; }
+  const spatial::CellGrid& grid() const override { return dist_ ? dist_->grid() : grid_; }
   const std::vector<Vec3>& body_forces() const override { return body_force_; }
   int num_bodies() const override { return num_bodies_; }
 
-  /// The last step's system and solution (tests: the residual, the roles).
+  /// The last step's system and solution (tests: the residual, the roles): this rank's rows.
   const sph::PpeSystem& system() const { return sys_; }
   const std::vector<double>& solution() const { return x_; }
 
  private:
   double time_step(const SimState& state, StepInfo& info) const;
+  spatial::CellGrid& active_grid() { return dist_ ? dist_->grid() : grid_; }
+  bool ghost(std::size_t i) const { return dist_ && dist_->is_ghost(i); }
+  // Runs a step's guards; across ranks every rank then stops alike (Distribution::agree).
+  template <class F>
+  void guarded(F&& f) {
+    if (dist_) dist_->agree(f);
+    else f();
+  }
+  // The pressure solve of one step (u_star_ done): assembly, hypre, the recomputed residual,
+  // p_new_ for every particle of the storage (isph.cpp).
+  template <class K>
+  void solve_pressure(const K& kernel, const SimState& state, StepInfo& info,
+                      const sph::PpeParams& pp, const sph::PpeConsistency& lin);
 
   Settings settings_;
+  Distribution* dist_ = nullptr;
   spatial::CellGrid grid_;
   std::unique_ptr<PpeSolver> ppe_;
   int num_bodies_ = 0;

@@ -66,7 +66,7 @@ class Scheme {
 class Distribution;
 
 /// The scheme of settings.scheme for this initial state; `dist` across MPI ranks (N > 1),
-/// null on one process. ISPH runs on one rank so far (InputError with a Distribution).
+/// null on one process.
 std::unique_ptr<Scheme> make_scheme(const Settings& settings, const SimState& initial,
                                     Distribution* dist = nullptr);
 

@@ -61,14 +61,26 @@ struct PpeParams {
 /// What a particle is in the system.
 enum class PpeRole : std::uint8_t { Unknown = 0, Dirichlet = 1, Derived = 2 };
 
-/// The assembled system and the map between particles and rows.
+/// What a fictitious particle's parent wall particle brings into the system (ppe_links):
+/// p_f = p_w + rho0 lift, with p_w the parent's row `row` (global), an unknown or a known value.
+/// row = -1: an orphan, p_f = 0. Plain data: it travels to other ranks as bytes.
+struct PpeLink {
+  std::int64_t row = -1;  ///< the parent's row, global; -1: no parent
+  double value = 0;       ///< the parent's known pressure when it is not an unknown, Pa
+  double lift = 0;        ///< g.(r_f - r_w), m^2/s^2 (rho0 times it is the hydrostatic step)
+  std::uint8_t unknown = 0;  ///< 1: the parent's pressure is an unknown of the system
+};
+
+/// The assembled system and the map between particles and rows. Across ranks each rank holds
+/// the rows of its own particles, [A.row_begin, A.row_begin + rows), numbered globally.
 struct PpeSystem {
   CsrMatrix A;
   std::vector<double> b;
-  std::vector<std::int64_t> row_of;      ///< per particle: its row, -1 for fictitious
-  std::vector<std::size_t> particle_of;  ///< per row: the particle
+  std::vector<std::int64_t> row_of;      ///< per particle: its row (global), -1 for fictitious
+  std::vector<std::size_t> particle_of;  ///< per row of this rank: the particle
   std::vector<PpeRole> role;             ///< per particle
-  std::size_t unknowns = 0, dirichlet = 0;
+  std::vector<PpeLink> link;             ///< per particle: a fictitious one's parent
+  std::size_t unknowns = 0, dirichlet = 0;  ///< this rank's rows
   // Work storage, reused from step to step.
   std::vector<std::int64_t> offset_, fill_;
   std::vector<std::pair<std::int64_t, double>> entries_;
@@ -105,40 +117,38 @@ struct PpeConsistency {
   std::span<const double> dirichlet;      ///< per particle, the value of a Dirichlet particle, Pa
 };
 
-/// Assembles the system for the sorted particles of `grid` (cell list on ps.position).
-/// u_star: per particle (boundary particles: u_wall + dt g); surface: per particle, 1 for a
-/// free-surface fluid particle; parent: parent_indices(). Throws Error for inconsistent sizes.
-template <class K>
-void assemble_ppe(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
-                  const PpeParams& pp, std::span<const Vec3> u_star,
-                  std::span<const std::uint8_t> surface, std::span<const std::int64_t> parent,
-                  PpeSystem& sys, int threads = 0, const PpeConsistency& lin = {}) {
-  const std::size_t n = ps.size();
-  if (u_star.size() != n || surface.size() != n || parent.size() != n)
-    throw Error("assemble_ppe: u_star, surface and parent need one entry per particle");
-  if (!lin.dirichlet.empty() && lin.dirichlet.size() != n)
-    throw Error("assemble_ppe: the Dirichlet values need one entry per particle");
-  const bool with_gradient = lin.gradient.has_value();
-  const auto dir_value = [&](std::size_t i) { return lin.dirichlet.empty() ? 0.0 : lin.dirichlet[i]; };
-  if (!(pp.dt > 0)) throw Error("assemble_ppe: the time step must be positive");
-  const Kind* kind = ps.kind.data();
-  const double R = kernel.support();
-  const double eta2 = eta2_of(kernel.h);
+// The assembly in three phases, so that a run across ranks can share what the other ranks'
+// rows need between them (solver/isph.cpp); assemble_ppe() runs them on one rank.
+//   ppe_rows     the rows of the particles that are not ghosts, numbered from row_begin, and
+//                their roles (a wet wall sees a fluid neighbour); ghosts keep row -1 and role
+//                Derived until the caller gives them their owners' row and role;
+//   ppe_links    every fictitious particle's parent link from the parent in the storage (its
+//                row and role must be final); the caller then mends the links whose parent is
+//                on another rank (and a ghost's from its owner);
+//   ppe_entries  the matrix rows and right-hand side of this rank's rows.
 
-  // Rows: every fluid and wall particle, in storage order. One pass counts each row's
-  // neighbours (its entry slots) and finds the wet walls (a fluid neighbour).
+/// Phase 1. surface: per particle, 1 for a free-surface fluid particle; ghost: per particle,
+/// 1 for another rank's particle (empty: none). Throws Error for inconsistent sizes.
+template <class K>
+void ppe_rows(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
+              std::span<const std::uint8_t> surface, PpeSystem& sys, std::int64_t row_begin = 0,
+              int threads = 0, std::span<const std::uint8_t> ghost = {}) {
+  const std::size_t n = ps.size();
+  if (surface.size() != n || (!ghost.empty() && ghost.size() != n))
+    throw Error("ppe_rows: surface and ghost need one entry per particle");
+  const Kind* kind = ps.kind.data();
   sys.row_of.assign(n, -1);
   sys.particle_of.clear();
   for (std::size_t i = 0; i < n; ++i)
-    if (kind[i] != Kind::Fictitious) {
-      sys.row_of[i] = static_cast<std::int64_t>(sys.particle_of.size());
+    if (kind[i] != Kind::Fictitious && (ghost.empty() || !ghost[i])) {
+      sys.row_of[i] = row_begin + static_cast<std::int64_t>(sys.particle_of.size());
       sys.particle_of.push_back(i);
     }
-  const std::size_t rows = sys.particle_of.size();
+  // One pass counts each row's neighbours (its entry slots) and finds the wet walls.
   sys.offset_.assign(n + 1, 0);
   std::vector<std::uint8_t> wet(n, 0);
   spatial::for_each_neighbour(
-      grid, std::span<const Vec3>(ps.position), R,
+      grid, std::span<const Vec3>(ps.position), kernel.support(),
       [&](std::size_t a, std::size_t b, const Vec3&, double) {
         if (sys.row_of[a] < 0) return;
         ++sys.offset_[a + 1];
@@ -153,22 +163,61 @@ void assemble_ppe(const K& kernel, const spatial::CellGrid& grid, const Particle
     sys.role[i] = dirichlet ? PpeRole::Dirichlet : PpeRole::Unknown;
     (dirichlet ? sys.dirichlet : sys.unknowns) += 1;
   }
+}
 
-  // Entry slots: one per neighbour plus the diagonal, per row.
-  for (std::size_t i = 0; i < n; ++i)
-    sys.offset_[i + 1] += sys.offset_[i] + (sys.row_of[i] >= 0 ? 1 : 0);
+/// Phase 2. parent: parent_indices() (storage indices, -1: not in the storage); dirichlet:
+/// as PpeConsistency::dirichlet (empty: 0).
+inline void ppe_links(const ParticleSet& ps, const PpeParams& pp,
+                      std::span<const std::int64_t> parent, std::span<const double> dirichlet,
+                      PpeSystem& sys) {
+  const std::size_t n = ps.size();
+  if (parent.size() != n || (!dirichlet.empty() && dirichlet.size() != n))
+    throw Error("ppe_links: parent and the Dirichlet values need one entry per particle");
+  sys.link.assign(n, PpeLink{});
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ps.kind[i] != Kind::Fictitious || parent[i] < 0) continue;
+    const auto w = static_cast<std::size_t>(parent[i]);
+    PpeLink& l = sys.link[i];
+    l.row = sys.row_of[w];
+    l.unknown = sys.role[w] == PpeRole::Unknown ? 1 : 0;
+    l.value = dirichlet.empty() ? 0.0 : dirichlet[w];
+    l.lift = pp.gravity.dot(ps.position[i] - ps.position[w]);
+  }
+}
+
+/// Phase 3. u_star: per particle (boundary particles: u_wall + dt g); global_rows: the rows of
+/// all ranks. The rows' columns are ascending (a fictitious neighbour merged into its parent's
+/// entry). Throws Error for inconsistent sizes or dt <= 0.
+template <class K>
+void ppe_entries(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
+                 const PpeParams& pp, std::span<const Vec3> u_star, PpeSystem& sys,
+                 std::int64_t global_rows, int threads = 0, const PpeConsistency& lin = {}) {
+  const std::size_t n = ps.size();
+  if (u_star.size() != n || sys.row_of.size() != n || sys.link.size() != n)
+    throw Error("ppe_entries: u_star, the rows and the links need one entry per particle");
+  if (!lin.dirichlet.empty() && lin.dirichlet.size() != n)
+    throw Error("ppe_entries: the Dirichlet values need one entry per particle");
+  if (!(pp.dt > 0)) throw Error("ppe_entries: the time step must be positive");
+  const bool with_gradient = lin.gradient.has_value();
+  const auto dir_value = [&](std::size_t i) { return lin.dirichlet.empty() ? 0.0 : lin.dirichlet[i]; };
+  const Kind* kind = ps.kind.data();
+  const double R = kernel.support();
+  const double eta2 = eta2_of(kernel.h);
+  const std::size_t rows = sys.particle_of.size();
+  // Slots of the rows' particles only: one per neighbour plus the diagonal.
+  std::vector<std::uint8_t> own(n, 0);
+  for (const std::size_t i : sys.particle_of) own[i] = 1;
+  for (std::size_t i = 0; i < n; ++i) sys.offset_[i + 1] += sys.offset_[i] + own[i];
   sys.entries_.resize(static_cast<std::size_t>(sys.offset_[n]));
   sys.fill_.assign(n, 0);
   std::vector<double> diag(n, 0.0), rhs(n, 0.0);
   std::vector<Vec3> moment(with_gradient ? n : 0, Vec3::Zero());
 
   const double src = pp.rho0 / pp.dt;
-  const Vec3* x = ps.position.data();
   spatial::for_each_neighbour(
       grid, std::span<const Vec3>(ps.position), R,
       [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
-        const std::int64_t row = sys.row_of[a];
-        if (row < 0 || !(r2 > 0)) return;
+        if (!own[a] || !(r2 > 0)) return;
         const double r = std::sqrt(r2);
         auto& slot = sys.entries_[static_cast<std::size_t>(sys.offset_[a] + 1 + sys.fill_[a]++)];
         slot = {-1, 0.0};
@@ -193,18 +242,22 @@ void assemble_ppe(const K& kernel, const spatial::CellGrid& grid, const Particle
         if (sys.role[a] == PpeRole::Dirichlet) return;
         rhs[a] += src * V * (w / r) * (u_star[a] - u_star[b]).dot(r_ab);
         if (with_gradient) moment[a] += c * r_ab;
-        std::size_t t = b;
         if (kind[b] == Kind::Fictitious) {
-          const std::int64_t wpar = parent[b];
-          if (wpar < 0) return;  // orphan: no pressure of its own (treated as p = 0)
-          t = static_cast<std::size_t>(wpar);
-          rhs[a] += c * pp.rho0 * pp.gravity.dot(x[b] - x[t]);
-        }
-        if (sys.role[t] != PpeRole::Unknown) {  // a known pressure: to the right-hand side
-          rhs[a] += c * dir_value(t);
+          const PpeLink& l = sys.link[b];
+          if (l.row < 0) return;  // orphan: no pressure of its own (treated as p = 0)
+          rhs[a] += c * pp.rho0 * l.lift;
+          if (!l.unknown) {  // a known pressure: to the right-hand side
+            rhs[a] += c * l.value;
+            return;
+          }
+          slot = {l.row, -c};
           return;
         }
-        slot = {sys.row_of[t], -c};
+        if (sys.role[b] != PpeRole::Unknown) {  // a known pressure: to the right-hand side
+          rhs[a] += c * dir_value(b);
+          return;
+        }
+        slot = {sys.row_of[b], -c};
       },
       threads);
 
@@ -215,7 +268,7 @@ void assemble_ppe(const K& kernel, const spatial::CellGrid& grid, const Particle
 #pragma omp parallel for schedule(static) num_threads(spatial::detail::thread_count(threads))
     for (std::ptrdiff_t ia = 0; ia < ni; ++ia) {
       const auto a = static_cast<std::size_t>(ia);
-      if (sys.row_of[a] < 0) continue;
+      if (!own[a]) continue;
       auto* e = sys.entries_.data() + sys.offset_[a];
       const std::int64_t m = sys.offset_[a + 1] - sys.offset_[a];
       e[0] = {sys.row_of[a], diag[a] > 0 ? diag[a] : 1.0};
@@ -232,8 +285,8 @@ void assemble_ppe(const K& kernel, const spatial::CellGrid& grid, const Particle
     }
   }
   CsrMatrix& A = sys.A;
-  A.row_begin = 0;
-  A.global_rows = static_cast<std::int64_t>(rows);
+  A.row_begin = rows == 0 ? 0 : sys.row_of[sys.particle_of.front()];
+  A.global_rows = global_rows;
   A.row_ptr.assign(rows + 1, 0);
   for (std::size_t r = 0; r < rows; ++r) A.row_ptr[r + 1] = A.row_ptr[r] + len[sys.particle_of[r]];
   A.col.resize(static_cast<std::size_t>(A.row_ptr[rows]));
@@ -253,23 +306,45 @@ void assemble_ppe(const K& kernel, const spatial::CellGrid& grid, const Particle
   }
 }
 
-/// The pressure of every particle from the solution x (one entry per row): rows directly (a
-/// Dirichlet row's solution is its value), fictitious particles from their parents
-/// (fictitious_pressure), orphans 0.
-inline void scatter_pressure(const PpeSystem& sys, const ParticleSet& ps, const PpeParams& pp,
-                             std::span<const std::int64_t> parent, std::span<const double> x,
-                             std::span<double> p) {
+/// Assembles the system on one rank for the sorted particles of `grid` (cell list on
+/// ps.position): the three phases above. u_star: per particle (boundary particles:
+/// u_wall + dt g); surface: per particle, 1 for a free-surface fluid particle; parent:
+/// parent_indices(). Throws Error for inconsistent sizes.
+template <class K>
+void assemble_ppe(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
+                  const PpeParams& pp, std::span<const Vec3> u_star,
+                  std::span<const std::uint8_t> surface, std::span<const std::int64_t> parent,
+                  PpeSystem& sys, int threads = 0, const PpeConsistency& lin = {}) {
   const std::size_t n = ps.size();
-  for (std::size_t i = 0; i < n; ++i)
-    if (sys.row_of[i] >= 0)
-      p[i] = x[static_cast<std::size_t>(sys.row_of[i])];
+  if (u_star.size() != n || surface.size() != n || parent.size() != n)
+    throw Error("assemble_ppe: u_star, surface and parent need one entry per particle");
+  ppe_rows(kernel, grid, ps, surface, sys, 0, threads);
+  ppe_links(ps, pp, parent, lin.dirichlet, sys);
+  ppe_entries(kernel, grid, ps, pp, u_star, sys,
+              static_cast<std::int64_t>(sys.particle_of.size()), threads, lin);
+}
+
+/// The pressure of every particle from the rows' values: row_value(r) for the particle of row
+/// r (a Dirichlet row's solution is its value), fictitious particles from their parents' (the
+/// links), orphans 0. Across ranks row_value answers for the ghosts' rows too.
+template <class RowValue>
+void scatter_pressure_by_row(const PpeSystem& sys, const PpeParams& pp, std::span<double> p,
+                             const RowValue& row_value) {
+  const std::size_t n = sys.row_of.size();
   for (std::size_t i = 0; i < n; ++i) {
-    if (sys.role[i] != PpeRole::Derived) continue;
-    const std::int64_t w = parent[i];
-    p[i] = w < 0 ? 0.0
-                 : fictitious_pressure(pp, p[static_cast<std::size_t>(w)], ps.position[i],
-                                       ps.position[static_cast<std::size_t>(w)]);
+    if (sys.row_of[i] >= 0) {
+      p[i] = row_value(sys.row_of[i]);
+    } else {
+      const PpeLink& l = sys.link[i];
+      p[i] = l.row < 0 ? 0.0 : row_value(l.row) + pp.rho0 * l.lift;
+    }
   }
+}
+
+/// One rank: the pressure of every particle from the solution x (one entry per row).
+inline void scatter_pressure(const PpeSystem& sys, const PpeParams& pp,
+                             std::span<const double> x, std::span<double> p) {
+  scatter_pressure_by_row(sys, pp, p, [&](std::int64_t r) { return x[static_cast<std::size_t>(r)]; });
 }
 
 }  // namespace sphworks::sph
