@@ -1,6 +1,7 @@
 // sph-solve with open boundaries (issue 7): the mass balance of an inflow channel on 1 and 2
-// ranks (particle counts, exactly, at every output, against the snapshots' own counts), a
-// restart in the middle of the inflow (bit for bit), and the refusals of bad inflow input.
+// ranks (particle counts, exactly, at every output, against the snapshots' own counts), with
+// WCSPH and with ISPH, a restart in the middle of the inflow (bit for bit), and the refusals of
+// bad inflow input.
 // The case is cases/inflow-channel, cut short.
 #include "sphworks/io/checkpoint_file.hpp"
 #include "sphworks/io/particle_file.hpp"
@@ -141,6 +142,40 @@ TEST(SphSolveInflow, MassBalanceIsExactOnOneAndTwoRanks) {
   EXPECT_EQ(lost.exit_code, 3) << lost.output;
   EXPECT_NE(lost.output.find("snap_000003.h5: t = "), std::string::npos) << lost.output;
   EXPECT_NE(lost.output.find("!= "), std::string::npos) << lost.output;
+}
+
+// ISPH (the inlet's buffer as Dirichlet rows of the distributed pressure equation): the same
+// counts on 2 ranks as on 1 at every output, the particles within the solver's tolerance.
+TEST(SphSolveInflow, IsphMassBalanceIsExactOnOneAndTwoRanks) {
+  const auto one = sphworks::test::scratch_dir() / "one";
+  const auto two = sphworks::test::scratch_dir() / "two";
+  const std::string sets =
+      " --variant isph --set solver.t_end=0.25 --set output.interval=0.05" + kFull;
+  for (const auto& d : {one, two}) prepare(d, sets);
+  const auto r1 = run(solve(0, one, sets));
+  ASSERT_EQ(r1.exit_code, 0) << r1.output;
+  const auto r2 = run(solve(2, two, sets));
+  ASSERT_EQ(r2.exit_code, 0) << r2.output;
+  EXPECT_NE(r2.output.find("across 2 ranks"), std::string::npos) << r2.output;
+  const auto t1 = check_balance(one);
+  const auto t2 = check_balance(two);
+  ASSERT_EQ(t1.rows.size(), t2.rows.size());
+  for (std::size_t r = 0; r < t1.rows.size(); ++r)
+    for (int c = 0; c < 4; ++c) EXPECT_EQ(t1.rows[r][c + 2], t2.rows[r][c + 2]) << r << " " << c;
+  const auto a = io::read_checkpoint(one / "out/checkpoint.h5").particles.particles;
+  const auto b = io::read_checkpoint(two / "out/checkpoint.h5").particles.particles;
+  ASSERT_EQ(a.size(), b.size());
+  const auto ia = index_by_id(a);
+  double worst = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const auto it = ia.find(b.id[i]);
+    ASSERT_NE(it, ia.end()) << "id " << b.id[i];
+    worst = std::max(worst, (a.position[it->second] - b.position[i]).norm());
+  }
+  std::cout << "[ inflow ] ISPH, at t = " << t1.rows.back()[1] << " s: " << t1.rows.back()[3]
+            << " entered, " << t1.rows.back()[4] << " left; largest distance 2 ranks vs 1: "
+            << worst << " m\n";
+  EXPECT_LE(worst, 1e-8);
 }
 
 TEST(SphSolveInflow, RestartInTheMiddleOfTheInflowIsBitForBit) {
