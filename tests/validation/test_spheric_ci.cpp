@@ -106,17 +106,14 @@ TEST(SphericTest2, SPHERIC_TEST_NAME) {
       EXPECT_NEAR(s, m, tol) << g << " at t = " << t << " s";
     }
 
-  // No fluid particle through any wall: the independent check on every snapshot, with a
-  // tolerance of a quarter spacing (leaving the tank means passing the wall layer and three
-  // fictitious layers behind it). Not 0: the solver's wall constraint keeps particles 0.1 dr in
-  // front of each wall plane, and check-walls' pseudo-normal sign is unreliable for a point
-  // exactly equidistant from the three faces of a corner (seen: (3.22 - dr/10, dr/10, dr/10)
-  // reported as 0.1 dr deep; docs/post.md, known issue).
+  // No fluid particle through any wall: the independent check on every snapshot, with no
+  // tolerance (the solver's wall constraint keeps particles 0.1 dr in front of each wall; the
+  // points equidistant from a corner's faces that check-walls once misjudged are in its unit
+  // tests, WallCrossing.TiesAtConcaveCornersAndEdgesAreInside).
   std::string snaps;
   for (const auto& e : fs::directory_iterator(dir / "out"))
     if (e.path().filename().string().rfind("snap_", 0) == 0) snaps += " " + quote(e.path());
-  const auto check = run(quote(sphworks::test::app("sph-post")) + " check-walls -q --tolerance " +
-                         std::to_string(0.25 * dr) + " --surfaces " + quote(dir / "surfaces.h5") +
-                         snaps);
+  const auto check = run(quote(sphworks::test::app("sph-post")) + " check-walls -q --surfaces " +
+                         quote(dir / "surfaces.h5") + snaps);
   EXPECT_EQ(check.exit_code, 0) << check.output;
 }

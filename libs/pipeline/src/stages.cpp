@@ -99,7 +99,9 @@ std::vector<std::vector<std::string>> stage_commands(const std::string& stage, c
     const std::string post = stage_executable(r.bin_dir, "sph-post").string();
     const auto c = post_case_args(r);
     std::vector<std::vector<std::string>> cmds;
-    // Penetrations up to a quarter of dr are the corner ties of docs/post.md, not crossings.
+    // A quarter of dr: on a curved surface (a terrain, a bucket) the wall constraint holds a
+    // particle in front of its wall particles' tangent planes, which the triangles between them
+    // can lie a little beyond; leaving through a wall means passing a whole layer.
     cmds.push_back({post, "check-walls", "--run", dir, "--tolerance",
                     number(0.25 * config.real("lattice.dr"))});
     if (!config.instances("probes").empty()) cmds.push_back(join({post, "plot", dir}, c));

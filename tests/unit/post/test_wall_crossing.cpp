@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
+#include <random>
 
 using namespace sphworks;
 using post::FeatureKind;
@@ -247,4 +248,34 @@ TEST(WallCrossing, FluidCount) {
   add(p, Vec3::Zero(), 2);
   p.kind.back() = Kind::Wall;  // walls do not count
   EXPECT_EQ(post::fluid_count(p), 1u);
+}
+
+// Points inside the tank exactly equidistant from the three faces of a floor corner (where the
+// solver's wall constraint puts particles, 0.1 dr in front of each face), and from the two
+// faces of an edge: the nearest point is a tie between faces, and each candidate must give the
+// fluid side (docs/post.md, once a known issue).
+TEST(WallCrossing, TiesAtConcaveCornersAndEdgesAreInside) {
+  ParticleSet fluid;
+  std::uint64_t id = 0;
+  for (const double e : {0.1 * 0.55 / 12, 0.001, 1e-6, 0.3})
+    for (const double x : {e, 3.22 - e})
+      for (const double y : {e, 1 - e}) {
+        add(fluid, Vec3(x, y, e), id++);              // the floor corners
+        add(fluid, Vec3(x, y, 0.5), id++);            // the vertical edges
+        add(fluid, Vec3(1.61, y, e), id++);           // the floor's long edges
+        add(fluid, Vec3(x, 0.5, e), id++);            // the floor's short edges
+      }
+  // And scattered about the corner ties, from 1e-3 to 1e-15 of the distance off them.
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> unit(-0.5, 0.5), decade(3, 15);
+  const double e = 0.1 * 0.55 / 12;
+  for (int k = 0; k < 50000; ++k) {
+    const double f = std::pow(10.0, -decade(gen));
+    for (const double x : {e * (1 + f * unit(gen)), 3.22 - e * (1 + f * unit(gen))})
+      for (const double y : {e * (1 + f * unit(gen)), 1 - e * (1 + f * unit(gen))})
+        add(fluid, Vec3(x, y, e * (1 + f * unit(gen))), id++);
+  }
+  const auto r = post::check_wall_crossings(spheric_surfaces(), fluid);
+  EXPECT_EQ(r.checked, fluid.size());
+  for (const auto& c : r.crossings) ADD_FAILURE() << post::crossing_line(c, 0);
 }
