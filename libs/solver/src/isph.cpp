@@ -117,10 +117,15 @@ void Isph::prepare(SimState& st) {
   div_.resize(n);
   surface_.resize(n);
   sph::with_kernel(ph.kernel, settings_.h(), [&](const auto& kernel) {
+    // Marrone's first stage sums the kernel correction's matrix: it is kept for it.
+    const bool corrected = settings_.isph.gradient == PressureGradient::Corrected;
+    if (corrected) kgc_.resize(n);
     if (settings_.isph.marrone) {
       normal_.resize(n);
       sph::marrone_surface_flags(kernel, grid, ps, sph::MarroneParams{}, div_, normal_, surface_,
-                                 settings_.threads);
+                                 settings_.threads,
+                                 corrected ? std::span<Eigen::Matrix3d>(kgc_)
+                                           : std::span<Eigen::Matrix3d>());
     } else {
       sph::FreeSurfaceParams fp;
       fp.dr = settings_.dr;
@@ -143,9 +148,9 @@ void Isph::prepare(SimState& st) {
         surface_[i] = 1;
         has_buffer_ = true;
       }
-    if (settings_.isph.gradient == PressureGradient::Corrected) {
-      kgc_.resize(n);
-      sph::kernel_correction(kernel, grid, ps, kgc_, {}, settings_.threads);
+    if (corrected) {
+      if (settings_.isph.marrone) sph::correction_from_moments(ps, kgc_);
+      else sph::kernel_correction(kernel, grid, ps, kgc_, {}, settings_.threads);
       if (dist_) dist_->refresh(kgc_);
     }
     if (hydrostatic) {

@@ -49,7 +49,27 @@ namespace {
 //   counts stayed 4-5). Coarsest level: hypre's default (Gaussian elimination). All of this
 //   works for the nonsymmetric PPE (rows carry the neighbours' masses) and its negative
 //   diagonal.
+//
+// Aggressive coarsening on the first level (hypre's multipass interpolation there) for dense
+// rows: with the recommended Wendland alpha 2 a row has about 270 entries, and the first
+// level's interpolation and Galerkin product dominated the setup. Measured on the SPHERIC dam
+// break at the paper's spacing (144,000 rows, 2 ranks, steps 1-4, tolerance 1e-8):
+//
+//                                      setup s   solve s   BiCGSTAB iterations
+//   as above                             1.60      1.08      6-7
+//   + aggressive coarsening, 1 level     0.65      0.93      6-7      <- chosen
+//   + aggressive coarsening, 2 levels    0.70      1.22      8-9
+//   + 1 level, strong threshold 0.25     0.74      0.95      6-7
+//   strong threshold 0.7 (no aggressive) 1.42      1.28      6-7
+//   PMax 2 (no aggressive)               1.47      1.17      7-8
 constexpr HYPRE_Int kCoarsenPmis = 8;
+//
+// On sparse rows it does not pay: the SPH matrix of the unit tests (72 entries a row) took 7
+// iterations instead of 4 and a longer setup, the 7-point Poisson 7-8 instead of 4. So it is
+// used when the rows hold more than kAggressiveAbove entries on average (alpha 2: ~270, the
+// unit tests' alpha 1.3: ~72, the seed preset's cubic alpha 1: ~33).
+constexpr HYPRE_Int kAggressiveLevels = 1;
+constexpr double kAggressiveAbove = 150;
 constexpr HYPRE_Int kInterpExtI = 6;
 constexpr HYPRE_Int kPMaxElmts = 4;
 constexpr double kStrongThreshold = 0.5;
@@ -141,23 +161,50 @@ std::string block_problem(const sph::CsrMatrix& A, std::span<const double> b,
 }
 
 // The block in hypre's form: per row the columns sorted with repeated columns added, and the
-// counts inside (diag) and outside (offd) this rank's column range for preallocation.
+// counts inside (diag) and outside (offd) this rank's column range for preallocation. Kept from
+// solve to solve (the PPE's matrix is hundreds of MB: fresh pages each step cost their
+// clearing). Rows already strictly ascending (sph::ppe_entries writes them so) are passed with
+// the block's own values; only the columns are narrowed to hypre's 32-bit numbers.
 struct HypreRows {
   std::vector<HYPRE_BigInt> rows, cols;
   std::vector<HYPRE_Int> ncols, diag_sizes, offd_sizes;
   std::vector<double> values;
+  const double* value_data = nullptr;  // values.data() or the block's own values
 };
 
-HypreRows to_hypre(const sph::CsrMatrix& A) {
+void to_hypre(const sph::CsrMatrix& A, HypreRows& h) {
   const std::size_t n = A.rows();
   const std::int64_t first = A.row_begin, last = A.row_begin + std::int64_t(n);
-  HypreRows h;
   h.rows.resize(n);
   h.ncols.resize(n);
   h.diag_sizes.resize(n);
   h.offd_sizes.resize(n);
-  h.cols.reserve(A.col.size());
-  h.values.reserve(A.value.size());
+  bool ascending = true;
+  for (std::size_t i = 0; i < n && ascending; ++i)
+    for (std::int64_t k = A.row_ptr[i] + 1; k < A.row_ptr[i + 1]; ++k)
+      if (A.col[k] <= A.col[k - 1]) {
+        ascending = false;
+        break;
+      }
+  // The range was checked (0 <= col < global_rows <= kMaxHypreIndex): the casts are exact.
+  if (ascending) {
+    h.cols.resize(A.col.size());
+    for (std::size_t k = 0; k < A.col.size(); ++k) h.cols[k] = static_cast<HYPRE_BigInt>(A.col[k]);
+    for (std::size_t i = 0; i < n; ++i) {
+      HYPRE_Int diag = 0;
+      for (std::int64_t k = A.row_ptr[i]; k < A.row_ptr[i + 1]; ++k)
+        diag += A.col[k] >= first && A.col[k] < last;
+      h.rows[i] = static_cast<HYPRE_BigInt>(first + std::int64_t(i));
+      h.ncols[i] = static_cast<HYPRE_Int>(A.row_ptr[i + 1] - A.row_ptr[i]);
+      h.diag_sizes[i] = diag;
+      h.offd_sizes[i] = h.ncols[i] - diag;
+    }
+    h.values.clear();
+    h.value_data = A.value.data();
+    return;
+  }
+  h.cols.clear();
+  h.values.clear();
   std::vector<std::pair<std::int64_t, double>> row;
   for (std::size_t i = 0; i < n; ++i) {
     row.clear();
@@ -171,7 +218,6 @@ HypreRows to_hypre(const sph::CsrMatrix& A) {
         h.values.back() += row[k].second;
         continue;
       }
-      // The range was checked (0 <= col < global_rows <= kMaxHypreIndex): the cast is exact.
       h.cols.push_back(static_cast<HYPRE_BigInt>(row[k].first));
       h.values.push_back(row[k].second);
       ++count;
@@ -182,7 +228,7 @@ HypreRows to_hypre(const sph::CsrMatrix& A) {
     h.diag_sizes[i] = diag;
     h.offd_sizes[i] = count - diag;
   }
-  return h;
+  h.value_data = h.values.data();
 }
 
 void make_vector(MPI_Comm comm, HYPRE_BigInt lower, HYPRE_BigInt upper,
@@ -199,7 +245,12 @@ void make_vector(MPI_Comm comm, HYPRE_BigInt lower, HYPRE_BigInt upper,
 
 }  // namespace
 
-PpeSolver::PpeSolver(const PpeSolverSettings& settings, MPI_Comm comm) : settings_(settings) {
+struct PpeSolver::Work {
+  HypreRows rows;
+};
+
+PpeSolver::PpeSolver(const PpeSolverSettings& settings, MPI_Comm comm)
+    : settings_(settings), work_(std::make_unique<Work>()) {
   int initialised = 0, finalised = 0;
   MPI_Initialized(&initialised);
   MPI_Finalized(&finalised);
@@ -254,9 +305,11 @@ PpeSolveReport PpeSolver::solve(const sph::CsrMatrix& A, std::span<const double>
                 (problem.empty() ? std::string("another rank") : "rank " + std::to_string(rank) +
                                                                      ": " + problem));
 
-  double bb_local = 0, bb = 0;
-  for (double v : b) bb_local += v * v;
-  MPI_Allreduce(&bb_local, &bb, 1, MPI_DOUBLE, MPI_SUM, comm_);
+  // ||b||^2 and the nonzeros over all ranks, in one reduction.
+  double sums[2] = {0, static_cast<double>(nnz)};
+  for (double v : b) sums[0] += v * v;
+  MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm_);
+  const double bb = sums[0], nonzeros = sums[1];
   PpeSolveReport report;
   if (bb == 0) {  // A x = 0 has the solution x = 0 (A regular); hypre would measure against r0
     std::fill(x.begin(), x.end(), 0.0);
@@ -265,7 +318,8 @@ PpeSolveReport PpeSolver::solve(const sph::CsrMatrix& A, std::span<const double>
     return report;
   }
 
-  HypreRows h = to_hypre(A);
+  HypreRows& h = work_->rows;
+  to_hypre(A, h);
   const auto lower = static_cast<HYPRE_BigInt>(A.row_begin);
   const auto upper = static_cast<HYPRE_BigInt>(A.row_begin + std::int64_t(A.rows()) - 1);
   const auto local_rows = static_cast<HYPRE_Int>(A.rows());
@@ -276,7 +330,7 @@ PpeSolveReport PpeSolver::solve(const sph::CsrMatrix& A, std::span<const double>
         "HYPRE_IJMatrixSetDiagOffdSizes");
   check(HYPRE_IJMatrixInitialize(o.A), "HYPRE_IJMatrixInitialize");
   check(HYPRE_IJMatrixSetValues(o.A, local_rows, h.ncols.data(), h.rows.data(), h.cols.data(),
-                                h.values.data()),
+                                h.value_data),
         "HYPRE_IJMatrixSetValues");
   check(HYPRE_IJMatrixAssemble(o.A), "HYPRE_IJMatrixAssemble");
   make_vector(comm_, lower, upper, h.rows, b, o.b);
@@ -309,6 +363,9 @@ PpeSolveReport PpeSolver::solve(const sph::CsrMatrix& A, std::span<const double>
           "HYPRE_BoomerAMGSetCycleRelaxType");
     check(HYPRE_BoomerAMGSetCycleRelaxType(o.amg, kRelaxUp, kCycleUp),
           "HYPRE_BoomerAMGSetCycleRelaxType");
+    if (nonzeros > kAggressiveAbove * static_cast<double>(A.global_rows))
+      check(HYPRE_BoomerAMGSetAggNumLevels(o.amg, kAggressiveLevels),
+            "HYPRE_BoomerAMGSetAggNumLevels");
     check(HYPRE_ParCSRBiCGSTABSetPrecond(o.bicgstab, HYPRE_BoomerAMGSolve, HYPRE_BoomerAMGSetup,
                                          o.amg),
           "HYPRE_ParCSRBiCGSTABSetPrecond");

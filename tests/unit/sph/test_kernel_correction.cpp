@@ -6,6 +6,7 @@
 #include "sphworks/core/particle_set.hpp"
 #include "sphworks/spatial/cell_grid.hpp"
 #include "sphworks/spatial/pair_loop.hpp"
+#include "sphworks/sph/free_surface_marrone.hpp"
 #include "sphworks/sph/kernel_correction.hpp"
 #include "sphworks/sph/kernels.hpp"
 #include "sphworks/sph/wcsph_terms.hpp"
@@ -107,6 +108,37 @@ TEST(SphKernelCorrection, LinearFieldExactNearFreeSurface) {
     EXPECT_LT(err, 1e-10) << name;
     EXPECT_GT(err_plain, 0.1) << name;
     EXPECT_EQ(fallback, 0u) << name;
+  });
+}
+
+// ISPH runs Marrone's detection and the correction on the same matrix M: the moments Marrone
+// hands out give the correction bit for bit (and Marrone's own flags do not change).
+TEST(SphKernelCorrection, MarroneMomentsGiveTheSameCorrection) {
+  for_each_test_kernel([](const auto& kernel, const char* name) {
+    ParticleSet ps;
+    add_block(ps, 0, kN, 0, kN, 0, kN, Kind::Fluid);
+    add_block(ps, 0, kN, 0, kN, -2, 0, Kind::Wall);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-0.2, 0.2);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.kind[i] == Kind::Fluid) ps.position[i] += Vec3(u(rng), u(rng), u(rng)) * kDr;
+    Lattice s = make_setup(std::move(ps), Vec3(-1, -1, -3), Vec3(kN + 1, kN + 1, kN + 1),
+                           {false, false, false}, kernel.support());
+    const std::size_t n = s.ps.size();
+    std::vector<sph::Mat3> L(n), M(n, sph::Mat3::Constant(7.0));  // garbage: must be reset
+    sph::kernel_correction(kernel, s.grid, s.ps, L);
+    std::vector<double> lambda(n), lambda2(n);
+    std::vector<Vec3> normal(n), normal2(n);
+    std::vector<std::uint8_t> flags(n), flags2(n);
+    const std::size_t k1 = sph::marrone_surface_flags(kernel, s.grid, s.ps, {}, lambda, normal, flags);
+    const std::size_t k2 =
+        sph::marrone_surface_flags(kernel, s.grid, s.ps, {}, lambda2, normal2, flags2, 0, M);
+    EXPECT_EQ(k1, k2) << name;
+    EXPECT_EQ(flags, flags2) << name;
+    EXPECT_GT(k1, 0u) << name;  // the block's free faces
+    const std::size_t fallback = sph::correction_from_moments(s.ps, M);
+    EXPECT_EQ(fallback, 0u) << name;
+    for (std::size_t a = 0; a < n; ++a) ASSERT_EQ(M[a], L[a]) << name << " particle " << a;
   });
 }
 

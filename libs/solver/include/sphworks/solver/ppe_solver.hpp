@@ -20,6 +20,7 @@
 
 #include <mpi.h>
 
+#include <memory>
 #include <span>
 
 namespace sphworks::solver {
@@ -67,6 +68,8 @@ class PpeSolver {
  private:
   PpeSolverSettings settings_;
   MPI_Comm comm_ = MPI_COMM_NULL;
+  struct Work;                  // hypre's form of the block, kept from solve to solve
+  std::unique_ptr<Work> work_;
 };
 
 }  // namespace sphworks::solver

@@ -43,21 +43,29 @@ struct MarroneParams {
 
 /// Flags (1 = free surface) of the fluid particles into flags_out; lambda_out and normal_out
 /// (size ps.size(), zero for non-fluid) receive stage 1's eigenvalue and the unit normal.
-/// Returns the number flagged. The grid must be built on ps.position.
+/// moments_out (optional, size ps.size()): stage 1's matrix M_a = sum_b V_b grad_a W_ab (x)
+/// (x_b - x_a) (zero for non-fluid), bit for bit the M of sph::kernel_correction, which then
+/// needs no pass of its own (correction_from_moments). Returns the number flagged. The grid
+/// must be built on ps.position.
 template <class K>
 std::size_t marrone_surface_flags(const K& kernel, const spatial::CellGrid& grid,
                                   const ParticleSet& ps, const MarroneParams& params,
                                   std::span<double> lambda_out, std::span<Vec3> normal_out,
-                                  std::span<std::uint8_t> flags_out, int threads = 0) {
+                                  std::span<std::uint8_t> flags_out, int threads = 0,
+                                  std::span<Eigen::Matrix3d> moments_out = {}) {
   const std::size_t n = ps.size();
-  if (lambda_out.size() != n || normal_out.size() != n || flags_out.size() != n)
+  if (lambda_out.size() != n || normal_out.size() != n || flags_out.size() != n ||
+      (!moments_out.empty() && moments_out.size() != n))
     throw Error("marrone_surface_flags: the outputs need one entry per particle (" +
                 std::to_string(n) + ")");
   const Kind* kind = ps.kind.data();
   const double* m = ps.mass.data();
   const double* rho = ps.density.data();
   const double R = kernel.support();
-  std::vector<Eigen::Matrix3d> M(n, Eigen::Matrix3d::Zero());
+  std::vector<Eigen::Matrix3d> own;
+  if (moments_out.empty()) own.assign(n, Eigen::Matrix3d::Zero());
+  else std::fill(moments_out.begin(), moments_out.end(), Eigen::Matrix3d::Zero());
+  const std::span<Eigen::Matrix3d> M = moments_out.empty() ? std::span<Eigen::Matrix3d>(own) : moments_out;
   std::vector<Vec3> s(n, Vec3::Zero());
   spatial::for_each_neighbour(
       grid, std::span<const Vec3>(ps.position), R,
