@@ -8,7 +8,8 @@
 // [row_begin, row_begin + rows()) of global_rows, the blocks of the ranks in rank order and
 // contiguous, columns global. Entries repeated within a row are added (as sph::multiply does).
 // Matrix, vectors and preconditioner are rebuilt on every solve, because the sparsity changes
-// every SPH step.
+// every SPH step (only the storage of hypre's input form is kept). BoomerAMG coarsens
+// aggressively on its first level when the rows average more than 150 entries (ppe_solver.cpp).
 //
 // Convergence: BiCGSTAB stops when ||b - A x||_2 <= tolerance ||b||_2 (hypre confirms it on the
 // true residual, not only the recursive one) or after max_iterations. The caller logs the report
