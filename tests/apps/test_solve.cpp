@@ -14,6 +14,7 @@
 #include <limits>
 #include <numeric>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -250,19 +251,25 @@ TEST(SphSolve, VerletRestartBitForBit) {
 TEST(SphSolve, SkippingDryCellsChangesNoBit) {
   const auto dir = sphworks::test::scratch_dir();
   const std::string stages = spheric_ci_stages();
-  ASSERT_NO_FATAL_FAILURE(prepare_spheric_ci(dir, {"a", "b", "c", "d"}));
-  const std::pair<const char*, const char*> runs[] = {
-      {"a", "recommended --set solver.skip_dry_cells=true"},
-      {"b", "recommended --set solver.skip_dry_cells=false"},
-      {"c", "dualsphysics --set solver.skip_dry_cells=true"},
-      {"d", "dualsphysics --set solver.skip_dry_cells=false"}};
-  for (const auto& [d, preset] : runs) {
+  ASSERT_NO_FATAL_FAILURE(prepare_spheric_ci(dir, {"a", "b", "c", "d", "e", "f"}));
+  // ISPH (20 steps: its steps are longer) skips the dry cells in its fluid passes, the
+  // corrector's wall forces and the extrapolated wall rows of its pressure equation.
+  const std::tuple<const char*, const char*, int> runs[] = {
+      {"a", "recommended --set solver.skip_dry_cells=true", 60},
+      {"b", "recommended --set solver.skip_dry_cells=false", 60},
+      {"c", "dualsphysics --set solver.skip_dry_cells=true", 60},
+      {"d", "dualsphysics --set solver.skip_dry_cells=false", 60},
+      {"e", "recommended --set solver.scheme=isph --set solver.skip_dry_cells=true", 20},
+      {"f", "recommended --set solver.scheme=isph --set solver.skip_dry_cells=false", 20}};
+  for (const auto& [d, preset, steps] : runs) {
     const auto r = run(solve_exe() + stages + "--set output.interval=0.01 --set solver.preset=" +
-                       preset + " --run-dir " + quote(dir / d) + " --until-step 60");
+                       preset + " --run-dir " + quote(dir / d) +
+                       " --until-step " + std::to_string(steps));
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   expect_bit_identical(dir / "a/out/checkpoint.h5", dir / "b/out/checkpoint.h5");
   expect_bit_identical(dir / "c/out/checkpoint.h5", dir / "d/out/checkpoint.h5");
+  expect_bit_identical(dir / "e/out/checkpoint.h5", dir / "f/out/checkpoint.h5");
   EXPECT_EQ(sphworks::test::read_text(dir / "a/out/probes.csv"),
             sphworks::test::read_text(dir / "b/out/probes.csv"));
 }

@@ -112,6 +112,9 @@ void Isph::prepare(SimState& st) {
   else detail::sort_or_fail(grid_, ps, st.step);
   spatial::CellGrid& grid = active_grid();
   const std::size_t n = ps.size();
+  // The passes over fluid particles skip the rest (bit-identical; spatial/active_cells.hpp).
+  if (settings_.skip_dry_cells)
+    wet_cells_.build(grid, [&](std::size_t i) { return ps.kind[i] == Kind::Fluid; });
   // Across ranks a parent may be beyond the halo (-1 here): the assembly asks its owner.
   sph::parent_indices(ps, parent_, index_of_id_);
   div_.resize(n);
@@ -125,7 +128,8 @@ void Isph::prepare(SimState& st) {
       sph::marrone_surface_flags(kernel, grid, ps, sph::MarroneParams{}, div_, normal_, surface_,
                                  settings_.threads,
                                  corrected ? std::span<Eigen::Matrix3d>(kgc_)
-                                           : std::span<Eigen::Matrix3d>());
+                                           : std::span<Eigen::Matrix3d>(),
+                                 wet());
     } else {
       sph::FreeSurfaceParams fp;
       fp.dr = settings_.dr;
@@ -170,7 +174,7 @@ void Isph::prepare(SimState& st) {
               const double r = std::sqrt(r2);
               void_[a] -= (ps.mass[b] / ph.rho0 * kernel.dW(r) / r) * r_ab;
             },
-            settings_.threads);
+            settings_.threads, wet(), spatial::Gather::OfWet);
       }
       for (std::size_t i = 0; i < n; ++i) {
         if (kind[i] != Kind::Fluid || !surface_[i]) continue;
@@ -198,7 +202,8 @@ void Isph::prepare(SimState& st) {
       sp.A = ph.shifting_coefficient;
       sp.dt = st.dt > 0 ? st.dt : settings_.time.dt_fixed;
       if (sp.dt > 0)
-        sph::shifting(kernel, grid, ps, sp, surface_, {}, shift_, shift_ws_, settings_.threads);
+        sph::shifting(kernel, grid, ps, sp, surface_, {}, shift_, shift_ws_, settings_.threads,
+                      wet());
       else
         std::fill(shift_.begin(), shift_.end(), Vec3::Zero());
     }
@@ -250,7 +255,10 @@ void Isph::solve_pressure(const K& kernel, const SimState& st, StepInfo& info,
   const detail::RowBlocks blocks(dist_ ? dist_->comm() : MPI_COMM_SELF, own_rows);
   std::span<const std::uint8_t> ghost_flags;
   if (dist_) ghost_flags = dist_->ghost();
-  sph::ppe_rows(kernel, grid, ps, surface_, sys_, blocks.first(), threads, ghost_flags);
+  // Extrapolated wall rows read their fluid neighbours only: walls away from the water are
+  // not visited.
+  sph::ppe_rows(kernel, grid, ps, surface_, sys_, blocks.first(), threads, ghost_flags,
+                pp.extrapolated_walls ? wet() : nullptr);
   if (dist_) {
     // A ghost's row and role are its owner's (a ghost wall's wetness is decided where its
     // neighbourhood is complete); then the parents' links, from the ranks that hold them.
@@ -359,7 +367,7 @@ StepInfo Isph::advance(SimState& st) {
           const Vec3 gw = (kernel.dW(r) / r) * r_ab;
           visc_acc_[a] += (visc * (m[b] / rho0) * (u[a] - u[b]).dot(r_ab) / (r2 + eta2)) * gw;
         },
-        threads);
+        threads, wet(), spatial::Gather::OfWet);
     for (std::size_t i = 0; i < n; ++i)
       u_star_[i] = buffer(i)                ? u[i]
                    : kind[i] == Kind::Fluid ? Vec3(u[i] + dt * (g + visc_acc_[i]))
@@ -390,7 +398,8 @@ StepInfo Isph::advance(SimState& st) {
         settings_.isph.gradient == PressureGradient::Symmetric    ? sph::GradientForm::Symmetric
         : settings_.isph.gradient == PressureGradient::Difference ? sph::GradientForm::Difference
                                                                   : sph::GradientForm::Corrected;
-    sph::pressure_gradient(kernel, grid, ps, rho0, p_new_, form, kgc_, grad_, force_, threads);
+    sph::pressure_gradient(kernel, grid, ps, rho0, p_new_, form, kgc_, grad_, force_, threads,
+                           wet());
   });
 
   guarded([&] {

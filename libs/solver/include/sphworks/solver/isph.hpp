@@ -18,6 +18,7 @@
 // The density stays rho0; walls never move.
 #include "sphworks/solver/distribution.hpp"
 #include "sphworks/solver/scheme.hpp"
+#include "sphworks/spatial/active_cells.hpp"
 #include "sphworks/sph/ppe.hpp"
 #include "sphworks/sph/shifting.hpp"
 
@@ -66,6 +67,9 @@ class Isph final : public Scheme {
   Settings settings_;
   Distribution* dist_ = nullptr;
   spatial::CellGrid grid_;
+  // Cells with fluid and near it, rebuilt after each sort; null when every cell is visited.
+  spatial::ActiveCells wet_cells_;
+  const spatial::ActiveCells* wet() const { return settings_.skip_dry_cells ? &wet_cells_ : nullptr; }
   std::unique_ptr<PpeSolver> ppe_;
   int num_bodies_ = 0;
   double wall_bottom_ = 0;  // m, lowest boundary particle along -g (+inf: none)

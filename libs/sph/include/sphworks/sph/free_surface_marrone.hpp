@@ -46,13 +46,15 @@ struct MarroneParams {
 /// moments_out (optional, size ps.size()): stage 1's matrix M_a = sum_b V_b grad_a W_ab (x)
 /// (x_b - x_a) (zero for non-fluid), bit for bit the M of sph::kernel_correction, which then
 /// needs no pass of its own (correction_from_moments). Returns the number flagged. The grid
-/// must be built on ps.position.
+/// must be built on ps.position. wet_fluid: the grid's cells wet where they hold a fluid
+/// particle, or null (the same results: both stages act on fluid particles only).
 template <class K>
 std::size_t marrone_surface_flags(const K& kernel, const spatial::CellGrid& grid,
                                   const ParticleSet& ps, const MarroneParams& params,
                                   std::span<double> lambda_out, std::span<Vec3> normal_out,
                                   std::span<std::uint8_t> flags_out, int threads = 0,
-                                  std::span<Eigen::Matrix3d> moments_out = {}) {
+                                  std::span<Eigen::Matrix3d> moments_out = {},
+                                  const spatial::ActiveCells* wet_fluid = nullptr) {
   const std::size_t n = ps.size();
   if (lambda_out.size() != n || normal_out.size() != n || flags_out.size() != n ||
       (!moments_out.empty() && moments_out.size() != n))
@@ -75,7 +77,7 @@ std::size_t marrone_surface_flags(const K& kernel, const spatial::CellGrid& grid
         M[a].noalias() -= gw * r_ab.transpose();
         s[a] += gw;
       },
-      threads);
+      threads, wet_fluid, spatial::Gather::OfWet);
   // Stage 1.
   std::vector<std::uint8_t> candidate(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -113,7 +115,7 @@ std::size_t marrone_surface_flags(const K& kernel, const spatial::CellGrid& grid
           blocked[a] = 1;
         }
       },
-      threads);
+      threads, wet_fluid, spatial::Gather::OfWet);
   std::size_t count = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (candidate[i] && !blocked[i]) flags_out[i] = 1;

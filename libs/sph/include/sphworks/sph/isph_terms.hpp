@@ -28,11 +28,15 @@ enum class GradientForm { Symmetric, Difference, Corrected };
 
 /// grad_out[a] = G_a for fluid a (zero for the others); force_out[w] = F_w for boundary
 /// particles (zero for fluid). L: per particle (Corrected only; kernel_correction()).
+/// wet_fluid: the grid's cells wet where they hold a fluid particle, or null; with it the fluid
+/// and the boundary particles are gathered apart (the fluid with all neighbours, the boundary
+/// particles near the water with their fluid neighbours): the same sums, bit for bit.
 template <class K>
 void pressure_gradient(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
                        double rho0, std::span<const double> p, GradientForm form,
                        std::span<const Eigen::Matrix3d> L, std::span<Vec3> grad_out,
-                       std::span<Vec3> force_out, int threads = 0) {
+                       std::span<Vec3> force_out, int threads = 0,
+                       const spatial::ActiveCells* wet_fluid = nullptr) {
   const std::size_t n = ps.size();
   if (p.size() != n || grad_out.size() != n || force_out.size() != n ||
       (form == GradientForm::Corrected && L.size() != n))
@@ -40,23 +44,33 @@ void pressure_gradient(const K& kernel, const spatial::CellGrid& grid, const Par
   const Kind* kind = ps.kind.data();
   const double* m = ps.mass.data();
   for (std::size_t i = 0; i < n; ++i) grad_out[i] = force_out[i] = Vec3::Zero();
-  spatial::for_each_neighbour(
-      grid, std::span<const Vec3>(ps.position), kernel.support(),
-      [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
-        if (!(r2 > 0)) return;
-        const bool fa = kind[a] == Kind::Fluid;
-        if (!fa && kind[b] != Kind::Fluid) return;
-        const double r = std::sqrt(r2);
-        const Vec3 gw = (kernel.dW(r) / r) * r_ab;
-        const double Vb = m[b] / rho0;
-        if (!fa) {
-          force_out[a] -= ((m[a] / rho0) * Vb * (p[a] + p[b])) * gw;
-          return;
-        }
-        const double s = form == GradientForm::Symmetric ? p[a] + p[b] : p[b] - p[a];
-        grad_out[a] += (Vb * s) * gw;
-      },
-      threads);
+  const auto pair = [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
+    if (!(r2 > 0)) return;
+    const bool fa = kind[a] == Kind::Fluid;
+    if (!fa && kind[b] != Kind::Fluid) return;
+    const double r = std::sqrt(r2);
+    const Vec3 gw = (kernel.dW(r) / r) * r_ab;
+    const double Vb = m[b] / rho0;
+    if (!fa) {
+      force_out[a] -= ((m[a] / rho0) * Vb * (p[a] + p[b])) * gw;
+      return;
+    }
+    const double s = form == GradientForm::Symmetric ? p[a] + p[b] : p[b] - p[a];
+    grad_out[a] += (Vb * s) * gw;
+  };
+  const std::span<const Vec3> x(ps.position);
+  if (!wet_fluid) {
+    spatial::for_each_neighbour(grid, x, kernel.support(), pair, threads);
+  } else {
+    spatial::for_each_neighbour(grid, x, kernel.support(), pair, threads, wet_fluid,
+                                spatial::Gather::OfWet);
+    spatial::for_each_neighbour(
+        grid, x, kernel.support(),
+        [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
+          if (kind[a] != Kind::Fluid) pair(a, b, r_ab, r2);
+        },
+        threads, wet_fluid, spatial::Gather::FromWet);
+  }
   if (form == GradientForm::Corrected)
     for (std::size_t i = 0; i < n; ++i)
       if (kind[i] == Kind::Fluid) grad_out[i] = L[i] * grad_out[i];

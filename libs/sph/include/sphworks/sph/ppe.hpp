@@ -33,6 +33,7 @@
 // within a row are ascending (a fictitious neighbour merged into its parent's entry).
 #include "sphworks/core/error.hpp"
 #include "sphworks/core/particle_set.hpp"
+#include "sphworks/spatial/active_cells.hpp"
 #include "sphworks/spatial/cell_grid.hpp"
 #include "sphworks/spatial/pair_loop.hpp"
 #include "sphworks/sph/csr_matrix.hpp"
@@ -81,6 +82,8 @@ struct PpeSystem {
   std::vector<PpeRole> role;             ///< per particle
   std::vector<PpeLink> link;             ///< per particle: a fictitious one's parent
   std::size_t unknowns = 0, dirichlet = 0;  ///< this rank's rows
+  /// Set by ppe_rows: the wall rows see only their neighbours in wet cells (ppe_entries too).
+  const spatial::ActiveCells* wall_rows_wet = nullptr;
   // Work storage, reused from step to step.
   std::vector<std::int64_t> offset_, fill_;
   std::vector<std::pair<std::int64_t, double>> entries_;
@@ -127,12 +130,41 @@ struct PpeConsistency {
 //                on another rank (and a ghost's from its owner);
 //   ppe_entries  the matrix rows and right-hand side of this rank's rows.
 
+namespace detail {
+
+// The gather of the assembly's passes: every row with all its neighbours, or, given the wet
+// cells (extrapolated walls, whose rows read fluid neighbours only), the fluid rows with all
+// theirs and the wall rows near the water with those in wet cells: the same calls with an
+// effect, in the same order, for the walls' rows that matter (spatial/active_cells.hpp).
+template <class F>
+void gather_rows(const spatial::CellGrid& grid, const ParticleSet& ps, double R,
+                 const spatial::ActiveCells* wet, F&& f, int threads) {
+  const std::span<const Vec3> x(ps.position);
+  if (!wet) {
+    spatial::for_each_neighbour(grid, x, R, f, threads);
+    return;
+  }
+  spatial::for_each_neighbour(grid, x, R, f, threads, wet, spatial::Gather::OfWet);
+  const Kind* kind = ps.kind.data();
+  spatial::for_each_neighbour(
+      grid, x, R,
+      [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
+        if (kind[a] == Kind::Wall) f(a, b, r_ab, r2);
+      },
+      threads, wet, spatial::Gather::FromWet);
+}
+
+}  // namespace detail
+
 /// Phase 1. surface: per particle, 1 for a free-surface fluid particle; ghost: per particle,
-/// 1 for another rank's particle (empty: none). Throws Error for inconsistent sizes.
+/// 1 for another rank's particle (empty: none); wet_fluid: the grid's cells wet where they
+/// hold a fluid particle, only with extrapolated walls (PpeParams), or null. Throws Error for
+/// inconsistent sizes.
 template <class K>
 void ppe_rows(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
               std::span<const std::uint8_t> surface, PpeSystem& sys, std::int64_t row_begin = 0,
-              int threads = 0, std::span<const std::uint8_t> ghost = {}) {
+              int threads = 0, std::span<const std::uint8_t> ghost = {},
+              const spatial::ActiveCells* wet_fluid = nullptr) {
   const std::size_t n = ps.size();
   if (surface.size() != n || (!ghost.empty() && ghost.size() != n))
     throw Error("ppe_rows: surface and ghost need one entry per particle");
@@ -145,10 +177,11 @@ void ppe_rows(const K& kernel, const spatial::CellGrid& grid, const ParticleSet&
       sys.particle_of.push_back(i);
     }
   // One pass counts each row's neighbours (its entry slots) and finds the wet walls.
+  sys.wall_rows_wet = wet_fluid;
   sys.offset_.assign(n + 1, 0);
   std::vector<std::uint8_t> wet(n, 0);
-  spatial::for_each_neighbour(
-      grid, std::span<const Vec3>(ps.position), kernel.support(),
+  detail::gather_rows(
+      grid, ps, kernel.support(), wet_fluid,
       [&](std::size_t a, std::size_t b, const Vec3&, double) {
         if (sys.row_of[a] < 0) return;
         ++sys.offset_[a + 1];
@@ -198,6 +231,8 @@ void ppe_entries(const K& kernel, const spatial::CellGrid& grid, const ParticleS
   if (!lin.dirichlet.empty() && lin.dirichlet.size() != n)
     throw Error("ppe_entries: the Dirichlet values need one entry per particle");
   if (!(pp.dt > 0)) throw Error("ppe_entries: the time step must be positive");
+  if (sys.wall_rows_wet && !pp.extrapolated_walls)
+    throw Error("ppe_entries: wall rows restricted to wet cells need extrapolated walls");
   const bool with_gradient = lin.gradient.has_value();
   const auto dir_value = [&](std::size_t i) { return lin.dirichlet.empty() ? 0.0 : lin.dirichlet[i]; };
   const Kind* kind = ps.kind.data();
@@ -214,8 +249,8 @@ void ppe_entries(const K& kernel, const spatial::CellGrid& grid, const ParticleS
   std::vector<Vec3> moment(with_gradient ? n : 0, Vec3::Zero());
 
   const double src = pp.rho0 / pp.dt;
-  spatial::for_each_neighbour(
-      grid, std::span<const Vec3>(ps.position), R,
+  detail::gather_rows(
+      grid, ps, R, sys.wall_rows_wet,
       [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
         if (!own[a] || !(r2 > 0)) return;
         const double r = std::sqrt(r2);
@@ -270,7 +305,8 @@ void ppe_entries(const K& kernel, const spatial::CellGrid& grid, const ParticleS
       const auto a = static_cast<std::size_t>(ia);
       if (!own[a]) continue;
       auto* e = sys.entries_.data() + sys.offset_[a];
-      const std::int64_t m = sys.offset_[a + 1] - sys.offset_[a];
+      // The slots written: a coincident neighbour (r = 0) was counted but left no entry.
+      const std::int64_t m = 1 + sys.fill_[a];
       e[0] = {sys.row_of[a], diag[a] > 0 ? diag[a] : 1.0};
       std::sort(e, e + m);
       std::int64_t k = 0;
