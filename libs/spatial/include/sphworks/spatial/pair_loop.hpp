@@ -246,10 +246,10 @@ inline void half_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, co
 
 // Every neighbour b != a of each particle a of cell (i0, i1, i2); with an ActiveCells, only the
 // cells that `gather` asks for.
-template <class F>
+template <class F, class S>
 inline void gather_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, const Vec3* pos,
                         int i0, int i1, int i2, double R2, F& f, const ActiveCells* active,
-                        Gather gather) {
+                        Gather gather, const S& select) {
   const std::size_t own = g.linear(i0, i1, i2);
   const std::size_t a0 = cs[own], a1 = cs[own + 1];
   if (a0 == a1) return;
@@ -266,6 +266,7 @@ inline void gather_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, 
   const bool of_wet = active && gather == Gather::OfWet;
   for (std::size_t a = a0; a < a1; ++a) {
     if (of_wet && !active->wet_particle(a)) continue;
+    if (!select(a)) continue;
     const Vec3 xa = pos[a];
     for (int k = 0; k < nr; ++k) {
       const Range& r = ranges[k];
@@ -279,6 +280,10 @@ inline void gather_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, 
     }
   }
 }
+
+struct AllParticles {
+  bool operator()(std::size_t) const { return true; }
+};
 
 inline void check_loop(const CellGrid& g, std::size_t npos, double radius, const char* who) {
   if (!(radius > 0) || radius > g.max_radius())
@@ -342,15 +347,13 @@ void for_each_pair_parallel(const CellGrid& g, std::span<const Vec3> pos, double
   }
 }
 
-/// Parallel gather: for each particle a, f(a, b, r_ab, r2) for every b != a with r2 < radius^2
-/// (neighbour cells in linear order, b ascending within a cell). f writes data of a only. Each
-/// a is handled by one thread in a fixed order: bit-identical for any thread count. With
-/// `active` (built on g after its sort), the particles and neighbours that `gather` names
-/// (active_cells.hpp), for functors that do nothing outside them.
-template <class F>
-void for_each_neighbour(const CellGrid& g, std::span<const Vec3> pos, double radius, F&& f,
-                        int threads = 0, const ActiveCells* active = nullptr,
-                        Gather gather = Gather::OfWet) {
+/// The gather for the particles a with select(a) only (the others' neighbours are not even
+/// enumerated): the same calls as for_each_neighbour with a functor that returns at once for
+/// the others, in the same order.
+template <class S, class F>
+void for_each_neighbour_of(const CellGrid& g, std::span<const Vec3> pos, double radius,
+                           const S& select, F&& f, int threads = 0,
+                           const ActiveCells* active = nullptr, Gather gather = Gather::OfWet) {
   detail::check_loop(g, pos.size(), radius, "for_each_neighbour");
   detail::check_active(g, active, "for_each_neighbour");
   const double R2 = radius * radius;
@@ -361,7 +364,19 @@ void for_each_neighbour(const CellGrid& g, std::span<const Vec3> pos, double rad
   for (int i2 = 0; i2 < n2; ++i2)
     for (int i1 = 0; i1 < g.n(1); ++i1)
       for (int i0 = 0; i0 < g.n(0); ++i0)
-        detail::gather_cell(g, cs, x, i0, i1, i2, R2, f, active, gather);
+        detail::gather_cell(g, cs, x, i0, i1, i2, R2, f, active, gather, select);
+}
+
+/// Parallel gather: for each particle a, f(a, b, r_ab, r2) for every b != a with r2 < radius^2
+/// (neighbour cells in linear order, b ascending within a cell). f writes data of a only. Each
+/// a is handled by one thread in a fixed order: bit-identical for any thread count. With
+/// `active` (built on g after its sort), the particles and neighbours that `gather` names
+/// (active_cells.hpp), for functors that do nothing outside them.
+template <class F>
+void for_each_neighbour(const CellGrid& g, std::span<const Vec3> pos, double radius, F&& f,
+                        int threads = 0, const ActiveCells* active = nullptr,
+                        Gather gather = Gather::OfWet) {
+  for_each_neighbour_of(g, pos, radius, detail::AllParticles{}, f, threads, active, gather);
 }
 
 /// Serial point query: f(b, r, r2) for every particle b with r2 < radius^2, r = (p - x_b) - s

@@ -101,8 +101,9 @@ std::size_t marrone_surface_flags(const K& kernel, const spatial::CellGrid& grid
   // Stage 2: a fluid particle in the scan region keeps a candidate inside.
   const double H = 0.5 * R, H2 = H * H, far2 = 2 * H2;
   std::vector<std::uint8_t> blocked(n, 0);
-  spatial::for_each_neighbour(
+  spatial::for_each_neighbour_of(
       grid, std::span<const Vec3>(ps.position), R,
+      [&](std::size_t a) { return candidate[a] != 0; },
       [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
         if (!candidate[a] || blocked[a] || kind[b] != Kind::Fluid) return;
         const Vec3 x_ba = -r_ab;

@@ -64,12 +64,9 @@ void pressure_gradient(const K& kernel, const spatial::CellGrid& grid, const Par
   } else {
     spatial::for_each_neighbour(grid, x, kernel.support(), pair, threads, wet_fluid,
                                 spatial::Gather::OfWet);
-    spatial::for_each_neighbour(
-        grid, x, kernel.support(),
-        [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
-          if (kind[a] != Kind::Fluid) pair(a, b, r_ab, r2);
-        },
-        threads, wet_fluid, spatial::Gather::FromWet);
+    spatial::for_each_neighbour_of(
+        grid, x, kernel.support(), [kind](std::size_t a) { return kind[a] != Kind::Fluid; },
+        pair, threads, wet_fluid, spatial::Gather::FromWet);
   }
   if (form == GradientForm::Corrected)
     for (std::size_t i = 0; i < n; ++i)

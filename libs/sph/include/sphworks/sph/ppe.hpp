@@ -146,12 +146,9 @@ void gather_rows(const spatial::CellGrid& grid, const ParticleSet& ps, double R,
   }
   spatial::for_each_neighbour(grid, x, R, f, threads, wet, spatial::Gather::OfWet);
   const Kind* kind = ps.kind.data();
-  spatial::for_each_neighbour(
-      grid, x, R,
-      [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
-        if (kind[a] == Kind::Wall) f(a, b, r_ab, r2);
-      },
-      threads, wet, spatial::Gather::FromWet);
+  spatial::for_each_neighbour_of(
+      grid, x, R, [kind](std::size_t a) { return kind[a] == Kind::Wall; }, f, threads, wet,
+      spatial::Gather::FromWet);
 }
 
 }  // namespace detail
