@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -44,6 +45,25 @@ std::map<std::uint64_t, std::size_t> index_by_id(const ParticleSet& ps) {
   std::map<std::uint64_t, std::size_t> m;
   for (std::size_t i = 0; i < ps.size(); ++i) m[ps.id[i]] = i;
   return m;
+}
+
+// The checkpoints of the 1-rank and the 2-rank run: the same particles (by id, the same flags),
+// and the largest distance between the two places of one particle (infinity when they differ).
+double largest_distance(const fs::path& one, const fs::path& two) {
+  const auto a = io::read_checkpoint(one / "out/checkpoint.h5").particles.particles;
+  const auto b = io::read_checkpoint(two / "out/checkpoint.h5").particles.particles;
+  EXPECT_EQ(a.size(), b.size());
+  if (a.size() != b.size()) return INFINITY;
+  const auto ia = index_by_id(a);
+  double worst = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const auto it = ia.find(b.id[i]);
+    EXPECT_NE(it, ia.end()) << "id " << b.id[i];
+    if (it == ia.end()) return INFINITY;
+    worst = std::max(worst, (a.position[it->second] - b.position[i]).norm());
+    EXPECT_EQ(a.flags[it->second], b.flags[i]);
+  }
+  return worst;
 }
 
 // mass.csv's balance at every row, and each row's fluid count against the snapshot of that
@@ -103,17 +123,7 @@ TEST(SphSolveInflow, MassBalanceIsExactOnOneAndTwoRanks) {
             << " fluid, " << t1.rows.back()[3] << " entered, " << t1.rows.back()[4]
             << " left, " << t1.rows.back()[5] << " in the buffer (1 and 2 ranks alike)\n";
   // The same particles, with the same ids, on 2 ranks as on 1.
-  const auto a = io::read_checkpoint(one / "out/checkpoint.h5").particles.particles;
-  const auto b = io::read_checkpoint(two / "out/checkpoint.h5").particles.particles;
-  ASSERT_EQ(a.size(), b.size());
-  const auto ia = index_by_id(a);
-  double worst = 0;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    const auto it = ia.find(b.id[i]);
-    ASSERT_NE(it, ia.end()) << "id " << b.id[i];
-    worst = std::max(worst, (a.position[it->second] - b.position[i]).norm());
-    EXPECT_EQ(a.flags[it->second], b.flags[i]);
-  }
+  const double worst = largest_distance(one, two);
   std::cout << "[ inflow ] largest distance 2 ranks vs 1: " << worst << " m\n";
   EXPECT_EQ(worst, 0.0);
 
@@ -162,16 +172,7 @@ TEST(SphSolveInflow, IsphMassBalanceIsExactOnOneAndTwoRanks) {
   ASSERT_EQ(t1.rows.size(), t2.rows.size());
   for (std::size_t r = 0; r < t1.rows.size(); ++r)
     for (int c = 0; c < 4; ++c) EXPECT_EQ(t1.rows[r][c + 2], t2.rows[r][c + 2]) << r << " " << c;
-  const auto a = io::read_checkpoint(one / "out/checkpoint.h5").particles.particles;
-  const auto b = io::read_checkpoint(two / "out/checkpoint.h5").particles.particles;
-  ASSERT_EQ(a.size(), b.size());
-  const auto ia = index_by_id(a);
-  double worst = 0;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    const auto it = ia.find(b.id[i]);
-    ASSERT_NE(it, ia.end()) << "id " << b.id[i];
-    worst = std::max(worst, (a.position[it->second] - b.position[i]).norm());
-  }
+  const double worst = largest_distance(one, two);
   std::cout << "[ inflow ] ISPH, at t = " << t1.rows.back()[1] << " s: " << t1.rows.back()[3]
             << " entered, " << t1.rows.back()[4] << " left; largest distance 2 ranks vs 1: "
             << worst << " m\n";

@@ -14,6 +14,7 @@
 #include "sphworks/solver/body_forces.hpp"
 
 #include "scheme_common.hpp"
+#include "rank_sums.hpp"
 #include "wcsph_passes.hpp"
 
 #include <algorithm>
@@ -387,21 +388,7 @@ StepInfo Wcsph::advance(SimState& st) {
     }
   });
 
-  if (dist_) {
-    // Each rank sums its own walls; the sum over ranks is the force (in another order than
-    // on one rank: equal to round-off).
-    for (std::size_t i = 0; i < n; ++i)
-      if (ghost(i)) force_[i] = Vec3::Zero();
-    body_force_ = sum_body_forces(ps, force_, num_bodies_);
-    std::vector<double> f(3 * body_force_.size());
-    for (std::size_t b = 0; b < body_force_.size(); ++b)
-      for (int k = 0; k < 3; ++k) f[3 * b + k] = body_force_[b][k];
-    dist_->sum(f);
-    for (std::size_t b = 0; b < body_force_.size(); ++b)
-      body_force_[b] = Vec3(f[3 * b], f[3 * b + 1], f[3 * b + 2]);
-  } else {
-    body_force_ = sum_body_forces(ps, force_, num_bodies_);
-  }
+  body_force_ = detail::step_body_forces(ps, force_, num_bodies_, dist_);
 
   // Check everything before writing anything.
   const double dt = info.dt;
@@ -463,12 +450,7 @@ StepInfo Wcsph::advance(SimState& st) {
   double left_mass = 0;
   for (std::size_t i : leaving_) left_mass += ps.mass[i];
   if (dist_) {
-    // The ghosts go with the particles that left: the next prepare() exchanges anew.
-    dist_->drop_ghosts(st, leaving_, keep_);
-    std::vector<double> sums{info.constrained * 1.0, leaving_.size() * 1.0, left_mass};
-    dist_->sum(sums);
-    info.constrained = std::llround(sums[0]);
-    detail::finish_step(st, info, static_cast<std::size_t>(std::llround(sums[1])), sums[2], dt);
+    detail::finish_step_across(*dist_, st, info, leaving_, left_mass, dt, keep_);
     return info;
   }
   if (!leaving_.empty()) {
