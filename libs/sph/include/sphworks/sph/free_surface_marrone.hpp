@@ -67,7 +67,8 @@ std::size_t marrone_surface_flags(const K& kernel, const spatial::CellGrid& grid
   std::vector<Eigen::Matrix3d> own;
   if (moments_out.empty()) own.assign(n, Eigen::Matrix3d::Zero());
   else std::fill(moments_out.begin(), moments_out.end(), Eigen::Matrix3d::Zero());
-  const std::span<Eigen::Matrix3d> M = moments_out.empty() ? std::span<Eigen::Matrix3d>(own) : moments_out;
+  const std::span<Eigen::Matrix3d> M =
+      moments_out.empty() ? std::span<Eigen::Matrix3d>(own) : moments_out;
   std::vector<Vec3> s(n, Vec3::Zero());
   spatial::for_each_neighbour(
       grid, std::span<const Vec3>(ps.position), R,

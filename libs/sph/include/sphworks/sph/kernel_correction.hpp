@@ -45,11 +45,36 @@ struct CorrectionParams {
   double min_eigenvalue = 0.1;  ///< L = I where lambda_min(M) is below this (M is dimensionless)
 };
 
-/// The second half of kernel_correction() (defined below): `L` holds M_a for every fluid
-/// particle on entry (marrone_surface_flags() computes the same M) and L_a on return, with the
-/// same fallbacks. Returns the number of fallbacks.
+/// The second half of kernel_correction(): `L` holds M_a for every fluid particle on entry
+/// (marrone_surface_flags() computes the same M) and L_a on return, with the same fallbacks.
+/// Returns the number of fluid particles that fell back to the identity.
 inline std::size_t correction_from_moments(const ParticleSet& ps, std::span<Mat3> L,
-                                           const CorrectionParams& params = {});
+                                           const CorrectionParams& params = {}) {
+  const std::size_t n = ps.size();
+  if (L.size() != n)
+    throw Error("correction_from_moments: L has " + std::to_string(L.size()) + " entries for " +
+                std::to_string(n) + " particles");
+  const Kind* kind = ps.kind.data();
+  std::size_t fallback = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != Kind::Fluid) {
+      L[i].setIdentity();
+      continue;
+    }
+    // M is symmetric up to round-off: symmetrise before the closed-form eigenvalues.
+    const Mat3 M = 0.5 * (L[i] + L[i].transpose());
+    Eigen::SelfAdjointEigenSolver<Mat3> es;
+    es.computeDirect(M, Eigen::EigenvaluesOnly);
+    const double lmin = es.eigenvalues()[0];
+    if (!(lmin >= params.min_eigenvalue) || !M.allFinite()) {
+      L[i].setIdentity();
+      ++fallback;
+    } else {
+      L[i] = L[i].inverse().eval();
+    }
+  }
+  return fallback;
+}
 
 /// L_a for every particle into L_out (size ps.size(); identity for non-fluid particles and where
 /// M is ill-conditioned). Returns the number of fluid particles that fell back to the identity.
@@ -78,34 +103,6 @@ std::size_t kernel_correction(const K& kernel, const spatial::CellGrid& grid,
       },
       threads);
   return correction_from_moments(ps, L_out, params);
-}
-
-inline std::size_t correction_from_moments(const ParticleSet& ps, std::span<Mat3> L,
-                                           const CorrectionParams& params) {
-  const std::size_t n = ps.size();
-  if (L.size() != n)
-    throw Error("correction_from_moments: L has " + std::to_string(L.size()) + " entries for " +
-                std::to_string(n) + " particles");
-  const Kind* kind = ps.kind.data();
-  std::size_t fallback = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (kind[i] != Kind::Fluid) {
-      L[i].setIdentity();
-      continue;
-    }
-    // M is symmetric up to round-off: symmetrise before the closed-form eigenvalues.
-    const Mat3 M = 0.5 * (L[i] + L[i].transpose());
-    Eigen::SelfAdjointEigenSolver<Mat3> es;
-    es.computeDirect(M, Eigen::EigenvaluesOnly);
-    const double lmin = es.eigenvalues()[0];
-    if (!(lmin >= params.min_eigenvalue) || !M.allFinite()) {
-      L[i].setIdentity();
-      ++fallback;
-    } else {
-      L[i] = L[i].inverse().eval();
-    }
-  }
-  return fallback;
 }
 
 /// L_a grad_a W_ab: the corrected gradient (exact for linear fields; not antisymmetric).

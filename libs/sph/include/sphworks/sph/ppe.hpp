@@ -108,12 +108,6 @@ inline void parent_indices(const ParticleSet& ps, std::vector<std::int64_t>& out
   }
 }
 
-/// The pressure of a fictitious particle at x_f from its parent's, p_w at x_w.
-inline double fictitious_pressure(const PpeParams& pp, double p_w, const Vec3& x_f,
-                                  const Vec3& x_w) {
-  return p_w + pp.rho0 * pp.gravity.dot(x_f - x_w);
-}
-
 /// The optional inputs of the linear consistency (see the header comment); empty: off.
 struct PpeConsistency {
   std::optional<Vec3> gradient;           ///< an estimate of grad p (the solver: rho0 g), Pa/m
