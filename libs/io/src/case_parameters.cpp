@@ -229,6 +229,11 @@ void solver_section(ParameterTable& t) {
           "Particle shifting (Skillen et al. 2013 diffusivity, Lind et al. 2012 free-surface "
           "treatment: no shift across the surface).")
             .defaults_to("false"));
+  t.add(P("solver.shifting_along_walls", T::Bool, "",
+          "Near a wall, shift only along it (the part along the walls' normals removed). Kernel "
+          "sums at walls are complete to a few per cent, and a free shift slowly packs still "
+          "water into the gap in front of the walls (docs/wcsph.md \"Particle shifting\").")
+            .defaults_to("false"));
   t.add(P("solver.shifting_coefficient", T::Real, "",
           "A of the shifting diffusivity D = A h |u| dt (Skillen et al. 2013; DualSPHysics's "
           "default is 2).")

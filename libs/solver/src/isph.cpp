@@ -201,6 +201,7 @@ void Isph::prepare(SimState& st) {
       sp.dr = settings_.dr;
       sp.law = sph::ShiftingLaw::Skillen;
       sp.A = ph.shifting_coefficient;
+      sp.wall_tangential = ph.shifting_along_walls;
       sp.dt = st.dt > 0 ? st.dt : settings_.time.dt_fixed;
       if (sp.dt > 0)
         sph::shifting(kernel, grid, ps, sp, surface_, {}, shift_, shift_ws_, settings_.threads,

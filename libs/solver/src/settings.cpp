@@ -168,6 +168,7 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
   ph.shepard_every = static_cast<int>(r.integer("solver.shepard_every"));
   ph.shifting = r.boolean("solver.shifting");
   ph.shifting_coefficient = r.real("solver.shifting_coefficient");
+  ph.shifting_along_walls = r.boolean("solver.shifting_along_walls");
   ph.kernel_correction = r.boolean("solver.kernel_correction");
   ph.boundary = r.string("solver.boundary") == "adami" ? Boundary::Adami : Boundary::Dynamic;
   ph.gravity = cfg.vec3("fluid.gravity");

@@ -225,6 +225,7 @@ void Wcsph::prepare(SimState& st) {
       sp.law = sph::ShiftingLaw::Skillen;
       sp.A = ph.shifting_coefficient;
       sp.dt = st.dt > 0 ? st.dt : 0.4 * settings_.h() / st.c0;
+      sp.wall_tangential = ph.shifting_along_walls;
       sph::shifting(kernel, grid, ps, sp, surface_, {}, shift_, shift_ws_, settings_.threads,
                     wet());
     }

@@ -3,7 +3,8 @@
 // anti-clumping term); Skillen's D = A h |u| dt scales the same shift; the free surface of a block
 // over a wall floor: without the treatment the top layer is pushed out, with it no treated
 // particle has a normal component, a tangentially displaced surface particle moves back along the
-// surface, and the cap holds.
+// surface, and the cap holds; near a wall floor the wall-tangential option leaves no shift across
+// the floor (and only there).
 #include "sphworks/core/particle_set.hpp"
 #include "sphworks/spatial/cell_grid.hpp"
 #include "sphworks/spatial/pair_loop.hpp"
@@ -154,6 +155,67 @@ TEST(SphShifting, FreeSurfaceHasNoNormalShift) {
     // Untreated near-surface particles (|G| h < near_gradient) and the moved particle's
     // neighbours may still move out a little: measured <= 1.4e-3 dr.
     EXPECT_LT(max_out, 0.005 * kDr) << name;
+  });
+}
+
+// Near a wall, wall_tangential removes the shift along the walls' kernel-weighted normal: on a
+// jittered block over a floor (normals +z), no fluid particle with floor neighbours keeps a
+// vertical shift; the same call without the option shifts them vertically; particles farther
+// than a support from the floor get the option's shift unchanged, bit for bit.
+TEST(SphShifting, WallTangentialShiftsAlongTheFloorOnly) {
+  for_each_test_kernel([](const auto& kernel, const char* name) {
+    ParticleSet ps;
+    add_block(ps, 0, kN, 0, kN, 0, kN, Kind::Fluid);
+    add_block(ps, 0, kN, 0, kN, -1, 0, Kind::Wall);
+    add_block(ps, 0, kN, 0, kN, -3, -1, Kind::Fictitious);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps.kind[i] != Kind::Fluid) {
+        ps.normal[i] = Vec3(0, 0, 1);
+        continue;
+      }
+      // A deterministic jitter of 0.05 dr per axis (no random engine: the same on every run).
+      for (int k = 0; k < 3; ++k)
+        ps.position[i][k] += 0.05 * kDr * std::sin(1.7 * static_cast<double>(i) + 2.3 * k);
+    }
+    Lattice s = make_setup(std::move(ps), Vec3(0, 0, -3), Vec3(kN, kN, kN + 1),
+                           {true, true, false}, kernel.support());
+    const std::size_t n = s.ps.size();
+    std::vector<Vec3> plain(n), along(n);
+    sph::ShiftingParams sp;
+    sp.dr = kDr;
+    sph::ShiftingWorkspace ws;
+    sph::shifting(kernel, s.grid, s.ps, sp, {}, {}, plain, ws);
+    sp.wall_tangential = true;
+    sph::shifting(kernel, s.grid, s.ps, sp, {}, {}, along, ws);
+    // Has a wall or fictitious neighbour (brute force, periodic in x and y).
+    const auto by_the_floor = [&](std::size_t a) {
+      for (std::size_t b = 0; b < n; ++b) {
+        if (s.ps.kind[b] == Kind::Fluid) continue;
+        Vec3 r = s.ps.position[a] - s.ps.position[b];
+        for (int k = 0; k < 2; ++k) r[k] -= kN * kDr * std::round(r[k] / (kN * kDr));
+        if (r.squaredNorm() < kernel.support() * kernel.support()) return true;
+      }
+      return false;
+    };
+    double plain_z = 0, along_z = 0;
+    int near = 0, far_differ = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+      if (s.ps.kind[a] != Kind::Fluid) continue;
+      if (by_the_floor(a)) {
+        ++near;
+        plain_z = std::max(plain_z, std::abs(plain[a].z()));
+        along_z = std::max(along_z, std::abs(along[a].z()));
+      } else if (!(along[a] == plain[a])) {
+        ++far_differ;
+      }
+    }
+    std::printf("  %-15s %d fluid particles within a support of the floor: max |shift_z| %.2e dr "
+                "free, %.1e dr along the walls\n",
+                name, near, plain_z / kDr, along_z / kDr);
+    EXPECT_GT(near, 0) << name;
+    EXPECT_GT(plain_z, 1e-4 * kDr) << name;  // the check can fail: without the option they move
+    EXPECT_LT(along_z, 1e-15 * kDr) << name;
+    EXPECT_EQ(far_differ, 0) << name;
   });
 }
 

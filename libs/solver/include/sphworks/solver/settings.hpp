@@ -39,6 +39,7 @@ struct PhysicsSettings {
   int shepard_every = 0;
   bool shifting = false;
   double shifting_coefficient = 0.5;
+  bool shifting_along_walls = false;  ///< near walls, no shift along their normals
   bool kernel_correction = false;
   Boundary boundary = Boundary::Dynamic;
   Vec3 gravity{0, 0, -9.81};

@@ -26,6 +26,15 @@
 // removes all of it (the surface is then not shifted at all); with R > 0 or a caller normal the
 // tangential part survives. Finally |dr_a| is capped at max_shift * dr (direction kept).
 //
+// Walls (wall_tangential = true). Kernel sums near a wall are complete only to a few per cent
+// (docs/walls.md), so grad C there has a small systematic part across the wall, and a
+// velocity-scaled shift integrates it: still water in a tank creeps into the half-spacing gap in
+// front of the walls and its level falls by 1.2 dr within 1.5 s (docs/validation.md
+// "Hydrostatic tank"). With the option, a fluid particle with wall or fictitious neighbours
+// loses the part of its shift along n_w = sum_w W_aw n_w / |sum_w W_aw n_w| (the walls' normals,
+// kernel-weighted; into the fluid): it shifts along the wall only, as a free-surface particle
+// shifts along the surface.
+//
 // Gather (spatial::for_each_neighbour) then per-particle finishing: bit-identical for any
 // thread count.
 #include "sphworks/core/error.hpp"
@@ -56,12 +65,14 @@ struct ShiftingParams {
   int tensile_n = 4;                     ///< its exponent
   double max_shift = 0.1;                ///< cap on |dr_a|, in units of dr (<= 0: no cap)
   double near_gradient = 0.005;          ///< near-surface projection when |G_a| h >= this
+  bool wall_tangential = false;          ///< near walls, shift along the walls only
 };
 
 /// Scratch of shifting(): reused between calls (no allocation once the size is stable).
 struct ShiftingWorkspace {
   std::vector<Vec3> grad_c;          ///< G_a (R = 0), for the normal
   std::vector<std::uint8_t> near;    ///< has a flagged fluid neighbour
+  std::vector<Vec3> wall_normal;     ///< sum_w W_aw n_w (with wall_tangential only)
 };
 
 /// Shift of every particle into shift_out (size ps.size(); zero for non-fluid). surface_flags:
@@ -87,6 +98,9 @@ void shifting(const K& kernel, const spatial::CellGrid& grid, const ParticleSet&
                 " particles");
   ws.grad_c.resize(n);
   ws.near.resize(n);
+  ws.wall_normal.resize(params.wall_tangential ? n : 0);
+  Vec3* nw = params.wall_tangential ? ws.wall_normal.data() : nullptr;
+  const Vec3* wall_n = ps.normal.data();
   const Kind* kind = ps.kind.data();
   const double* m = ps.mass.data();
   const double* rho = ps.density.data();
@@ -102,6 +116,7 @@ void shifting(const K& kernel, const spatial::CellGrid& grid, const ParticleSet&
     gp[i] = Vec3::Zero();
     g[i] = Vec3::Zero();
     near[i] = 0;
+    if (nw) nw[i] = Vec3::Zero();
   }
   spatial::for_each_neighbour(
       grid, std::span<const Vec3>(ps.position), kernel.support(),
@@ -119,6 +134,7 @@ void shifting(const K& kernel, const spatial::CellGrid& grid, const ParticleSet&
           gp[a] += gw;
         }
         if (flag && flag[b] && kind[b] == Kind::Fluid) near[a] = 1;
+        if (nw && kind[b] != Kind::Fluid) nw[a] += kernel.W(r) * wall_n[b];
       },
       threads, wet_fluid, spatial::Gather::OfWet);
   const double h = kernel.h;
@@ -142,6 +158,13 @@ void shifting(const K& kernel, const spatial::CellGrid& grid, const ParticleSet&
           nrm = normals[i];
         else if (gn > 0)
           nrm = -g[i] / gn;
+        s -= s.dot(nrm) * nrm;
+      }
+    }
+    if (nw) {
+      const double len = nw[i].norm();
+      if (len > 0) {
+        const Vec3 nrm = nw[i] / len;
         s -= s.dot(nrm) * nrm;
       }
     }
