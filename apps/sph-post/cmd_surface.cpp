@@ -30,6 +30,14 @@ int surface(const SurfaceArgs& a, Log& log) {
   o.spacing = a.spacing;
   o.level = a.level;
   o.out_dir = a.out;
+  o.periodic.axes = context.periodic;
+  o.periodic.lo = context.domain_lo;
+  o.periodic.hi = context.domain_hi;
+  o.periodic_frame = context.domain_frame;
+  if (o.periodic.any())
+    log.info("surface: periodic along", context.periodic[0] ? " x" : "",
+             context.periodic[1] ? " y" : "", context.periodic[2] ? " z" : "",
+             " (the case's domain.periodic): the surface continues across those faces");
   const auto files = post::write_surface_series(a.run_dir, o, log);
   log.info("surface: ", files.size() - 1, files.size() == 2 ? " surface" : " surfaces",
            " and ", files.back().string());
@@ -49,7 +57,8 @@ Command add_surface(CLI::App& app) {
   c->add_option("--spacing", a->spacing, "grid spacing, m (default dr/2; dr/16 to the support)");
   c->add_option("--level", a->level, "iso-value of the fluid fraction (default 0.5)");
   add_case_options(c, a->case_options,
-                   "case file: the solver's kernel and h (default: the recommended preset's)",
+                   "case file: the solver's kernel and h (default: the recommended "
+                   "preset's), and its periodic axes (the surface continues across them)",
                    "kernel");
   return {c, [a](Log& log) { return surface(*a, log); }};
 }

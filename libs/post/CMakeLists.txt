@@ -21,7 +21,7 @@ target_sources(sphworks_post PRIVATE src/pressure_map.cpp src/pressure_map_commo
 
 # --- free surface (VTK only in src/free_surface_vtk.cpp; FiltersCore for vtkFlyingEdges3D) ---
 target_sources(sphworks_post PRIVATE src/free_surface.cpp src/free_surface_field.cpp
-  src/free_surface_vtk.cpp src/free_surface_series.cpp)
+  src/free_surface_vtk.cpp src/free_surface_series.cpp src/free_surface_periodic.cpp)
 target_link_libraries(sphworks_post PUBLIC sphworks::spatial PRIVATE VTK::FiltersCore)
 # sqrt without errno, so the fluid-fraction sums vectorise (r^2 >= 0: no result changes).
 set_source_files_properties(src/free_surface.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -170,6 +170,42 @@ TEST(SphPostSurface, SelectionFilesAndSeries) {
   }
 }
 
+// A case with periodic x and y (the block fills one period): the surface continues across those
+// faces — the water's top spans the whole period and no skin closes it at x, y = 0 or the
+// period's end (every point normal vertical); without the case it closes there.
+TEST(SphPostSurface, PeriodicAxesOfTheCase) {
+  const auto run_dir = make_run(sphworks::test::scratch_dir());
+  const fs::path case_file = run_dir / "periodic.toml";
+  sphworks::test::write_text(case_file,
+                             "[case]\nname = \"surface-periodic\"\n[lattice]\ndr = 0.02\n"
+                             "[domain]\nmin = [0.0, 0.0, -0.1]\nmax = [0.24, 0.2, 0.4]\n"
+                             "periodic = [\"x\", \"y\"]\n");
+  const auto normals_off_vertical = [](vtkPolyData* pd) {
+    vtkDataArray* n = pd->GetPointData()->GetArray("Normals");
+    EXPECT_NE(n, nullptr);
+    int off = 0;
+    for (vtkIdType i = 0; n && i < n->GetNumberOfTuples(); ++i)
+      off += std::abs(n->GetTuple3(i)[2]) < 0.99;
+    return off;
+  };
+  const auto r = run(exe() + quote(run_dir) + " --case " + quote(case_file) + " --to 0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("periodic along x y"), std::string::npos) << r.output;
+  const auto pd = read_vtp(run_dir / "post/surface/surface_000000.vtp");
+  double b[6];
+  pd->GetBounds(b);
+  EXPECT_NEAR(b[0], 0, 1e-6);
+  EXPECT_NEAR(b[1], 0.24, 1e-6);
+  EXPECT_NEAR(b[2], 0, 1e-6);
+  EXPECT_NEAR(b[3], 0.2, 1e-6);
+  EXPECT_NEAR(b[5], 6 * kDr, 0.25 * kDr);
+  EXPECT_EQ(normals_off_vertical(pd), 0);
+
+  const auto closed = run(exe() + "-q " + quote(run_dir) + " --to 0");
+  ASSERT_EQ(closed.exit_code, 0) << closed.output;
+  EXPECT_GT(normals_off_vertical(read_vtp(run_dir / "post/surface/surface_000000.vtp")), 0);
+}
+
 TEST(SphPostSurface, MassesFromFluidH5) {
   // A snapshot written as sph-solve writes it by default: no mass. fluid.h5 holds it.
   const auto dir = sphworks::test::scratch_dir();

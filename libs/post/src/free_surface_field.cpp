@@ -175,7 +175,9 @@ GridLayout grid_layout(const FluidFraction& f, const GridOptions& o) {
   const double pad = f.support() + o.spacing;
   L.origin = f.lo() - Vec3::Constant(pad);
   for (int a = 0; a < 3; ++a) {
-    const double span = (f.hi()[a] + pad) - L.origin[a];
+    if (o.periodic.axes[a]) L.origin[a] = o.periodic.lo[a];
+    const double span =
+        o.periodic.axes[a] ? o.periodic.hi[a] - o.periodic.lo[a] : (f.hi()[a] + pad) - L.origin[a];
     const double cells = std::ceil(span / o.spacing / L.step) * L.step;
     if (!(cells < 2e9))
       throw Error("free surface: the grid would have " + std::to_string(cells) +

@@ -70,7 +70,16 @@ std::vector<fs::path> write_surface_series(const fs::path& run_dir, const Surfac
                                      "regenerate the run with this sphworks"));
     const double h = o.alpha * dr;
     const double spacing = o.spacing > 0 ? o.spacing : dr / 2;
-    const FluidFraction field(file.particles, o.kernel, h, !absent(file, "velocity"));
+    // Along periodic axes the field sees the water beyond each face through its images, and
+    // the grid spans the domain: the surface continues across the faces instead of closing.
+    PeriodicDomain periodic = o.periodic;
+    periodic.lo += o.periodic_frame - frame;
+    periodic.hi += o.periodic_frame - frame;
+    const double support = sph::with_kernel(o.kernel, h, [](const auto& k) { return k.support(); });
+    ParticleSet images;
+    if (periodic.any()) images = with_periodic_images(file.particles, periodic, support + 2 * dr);
+    const FluidFraction field(periodic.any() ? images : file.particles, o.kernel, h,
+                              !absent(file, "velocity"));
     if (spacing < dr / 16 * (1 - 1e-12) || spacing > field.support() * (1 + 1e-12)) {
       std::ostringstream m;
       m << "sph-post surface: --spacing " << spacing << " m is outside [dr/16, kernel support] = ["
@@ -82,6 +91,7 @@ std::vector<fs::path> write_surface_series(const fs::path& run_dir, const Surfac
     g.spacing = spacing;
     g.coarse = dr;
     g.level = o.level;
+    g.periodic = periodic;
     SurfaceStats st;
     const SurfaceMesh mesh = extract_free_surface(field, g, &st);
     SurfaceInfo info;

@@ -34,6 +34,7 @@ PostContext load_post_context(const CaseOptions& o, const fs::path& run_dir, Log
     const fs::path sp = run_dir / "surfaces.h5";
     if (fs::exists(sp)) {
       const auto s = io::read_surface_file(sp);
+      c.domain_frame = s.local_origin;
       lo = Vec3::Constant(std::numeric_limits<double>::infinity());
       hi = -lo;
       for (const auto& b : s.bodies)
@@ -43,7 +44,11 @@ PostContext load_post_context(const CaseOptions& o, const fs::path& run_dir, Log
         }
       if (!lo.allFinite()) lo = Vec3::Zero(), hi = Vec3::Ones();
     }
-    c.interpolation = interpolation_from_case(*c.config, lo, hi);
+    const solver::Settings s = solver::resolve_settings(*c.config, lo, hi, c.domain_frame);
+    c.interpolation = {s.physics.kernel, s.physics.alpha};
+    for (int a = 0; a < 3; ++a) c.periodic[a] = s.domain.periodic(a);
+    c.domain_lo = s.domain.min;
+    c.domain_hi = s.domain.max;
   } else if (o.interpolates && (o.kernel.empty() || o.alpha == 0)) {
     log.info("no --case: interpolating with the recommended preset's kernel unless --kernel "
              "and --alpha say otherwise");

@@ -275,6 +275,61 @@ TEST(FreeSurface, WallsNeverCountAndNormalsPointOut) {
   EXPECT_EQ(against, 0u);
 }
 
+// Periodic axes: a slab of water 12 x 10 dr wide, periodic along x and y, without walls. With
+// its images and the grid on the domain, the surface is the slab's top and bottom only, each
+// spanning the whole period, and the top lies at the level; without, the skin closes at the
+// faces. The same holds with the slab shifted by half a period (water across the faces).
+TEST(FreeSurface, PeriodicAxesContinueAcrossTheFaces) {
+  for (const double shift : {0.0, 6.0}) {
+    ParticleSet ps = still_tank(12, 10, 8, Vec3(1, 0, 0), false);
+    post::PeriodicDomain d;
+    d.axes = {true, true, false};
+    d.lo = Vec3(0, 0, -5 * kDr);
+    d.hi = Vec3(12 * kDr, 10 * kDr, 15 * kDr);
+    for (auto& x : ps.position)  // the slab moved along x, wrapped into the domain
+      x.x() = std::fmod(x.x() + shift * kDr, 12 * kDr);
+    const ParticleSet images = post::with_periodic_images(ps, d, 4 * kDr);
+    EXPECT_GT(images.size(), ps.size());
+    const post::FluidFraction f(images, sph::KernelName::Wendland, 1.5 * kDr, true);
+    post::GridOptions g = grid();
+    g.periodic = d;
+    const auto m = post::extract_free_surface(f, g);
+    ASSERT_FALSE(m.triangles.empty());
+    Vec3 lo = Vec3::Constant(1e9), hi = -lo;
+    std::size_t sideways = 0, top = 0;
+    double top_err = 0;
+    for (std::size_t i = 0; i < m.points.size(); ++i) {
+      lo = lo.cwiseMin(m.points[i]);
+      hi = hi.cwiseMax(m.points[i]);
+      sideways += std::abs(m.normals[i].z()) < 0.99;
+      if (m.normals[i].z() > 0) {
+        ++top;
+        top_err = std::max(top_err, std::abs(m.points[i].z() - 8 * kDr));
+      }
+    }
+    std::printf("  shift %.0f dr: %zu points, x in [%.4f, %.4f] dr, y in [%.4f, %.4f] dr, %zu "
+                "not horizontal, top within %.2e dr of the level\n",
+                shift, m.points.size(), lo.x() / kDr, hi.x() / kDr, lo.y() / kDr, hi.y() / kDr,
+                sideways, top_err / kDr);
+    EXPECT_EQ(sideways, 0u) << "shift " << shift;
+    EXPECT_GT(top, 0u);
+    EXPECT_LE(top_err, 0.05 * kDr);
+    EXPECT_LE(lo.x(), 1e-12);
+    EXPECT_GE(hi.x(), 12 * kDr - 1e-12);
+    EXPECT_LE(lo.y(), 1e-12);
+    EXPECT_GE(hi.y(), 10 * kDr - 1e-12);
+    // Without the images and the domain grid the skin closes at the faces.
+    const post::FluidFraction plain(ps, sph::KernelName::Wendland, 1.5 * kDr, true);
+    const auto closed = post::extract_free_surface(plain, grid());
+    std::size_t closed_sideways = 0;
+    for (const Vec3& n : closed.normals) closed_sideways += std::abs(n.z()) < 0.99;
+    EXPECT_GT(closed_sideways, 0u);
+  }
+  post::PeriodicDomain bad;
+  bad.axes = {false, true, false};
+  EXPECT_THROW(post::with_periodic_images(ParticleSet(), bad, kDr), sphworks::Error);
+}
+
 // ---- the band, the tiles, the threads -------------------------------------------------------
 
 // Scenes with surfaces the band must not miss.

@@ -102,6 +102,21 @@ class FluidFraction {
   std::unique_ptr<spatial::CellGrid> grid_;
 };
 
+/// The periodic axes of a run's domain (the case's domain.periodic) and the domain box, in the
+/// frame of the particles. Water that crosses a periodic face continues on the other side, so
+/// its surface must not be closed there.
+struct PeriodicDomain {
+  std::array<bool, 3> axes{false, false, false};
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+  bool any() const { return axes[0] || axes[1] || axes[2]; }
+};
+
+/// The fluid particles of `ps` and, along each periodic axis of `d`, the images (shifted by one
+/// period) of those within `reach` of a face, placed beyond the opposite face; axis by axis, so
+/// that images of images fill the edges and corners. Non-fluid particles are left out (phi_f
+/// counts fluid only). Throws sphworks::Error when a periodic axis has no positive period.
+ParticleSet with_periodic_images(const ParticleSet& ps, const PeriodicDomain& d, double reach);
+
 /// The sampling grid and its band.
 struct GridOptions {
   double spacing = 0;     ///< node spacing, m (> 0)
@@ -112,6 +127,10 @@ struct GridOptions {
   bool full = false;      ///< evaluate every node of every tile near the fluid exactly (no
                           ///< band, no fill): the reference the band is tested against
   int tile_cells = 32;    ///< grid cells per tile edge (rounded to a multiple of the coarse step)
+  /// Along its periodic axes the grid spans the domain [lo, hi] (rounded up to whole coarse
+  /// steps) instead of the padded bounding box: give the field the images of
+  /// with_periodic_images, and the surface ends open at the faces, continuing across them.
+  PeriodicDomain periodic;
 };
 
 /// Where the grid lies. Node (i, j, k) is at origin + (i, j, k) * spacing, 0 <= i <= cells[0].
@@ -128,7 +147,8 @@ struct GridLayout {
 };
 
 /// The grid of a field: the fluid's bounding box grown by support + spacing (so the outermost
-/// nodes have phi_f = 0 and the surface is closed), cells rounded up to whole coarse steps.
+/// nodes have phi_f = 0 and the surface is closed), cells rounded up to whole coarse steps;
+/// along a periodic axis of o.periodic, the domain's extent.
 /// An empty field gives a layout without tiles. Throws sphworks::Error on options out of range.
 GridLayout grid_layout(const FluidFraction& f, const GridOptions& o);
 
@@ -204,6 +224,10 @@ struct SurfaceRunOptions {
   double spacing = 0;      ///< m; 0: dr / 2
   double level = 0.5;
   std::filesystem::path out_dir;  ///< empty: RUN_DIR/post/surface
+  /// The case's periodic axes, with the domain in the frame of `periodic_frame` (a local origin;
+  /// the surfaces are drawn in the first selected snapshot's frame).
+  PeriodicDomain periodic;
+  Vec3 periodic_frame = Vec3::Zero();
 };
 
 /// Writes OUT/surface_NNNNNN.vtp for every selected snapshot out/snap_NNNNNN.h5 and

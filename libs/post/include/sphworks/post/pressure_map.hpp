@@ -29,6 +29,7 @@
 #include "sphworks/post/run_folder.hpp"
 #include "sphworks/sph/kernels.hpp"
 
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -73,6 +74,10 @@ struct CaseOptions {
 struct PostContext {
   std::shared_ptr<const io::CaseConfig> config;
   Interpolation interpolation;
+  /// The case's domain.periodic axes and its domain box, in the frame of `domain_frame` (the
+  /// run's surfaces.h5 local origin; zero without one). No case: no periodic axis.
+  std::array<bool, 3> periodic{false, false, false};
+  Vec3 domain_lo = Vec3::Zero(), domain_hi = Vec3::Zero(), domain_frame = Vec3::Zero();
 };
 PostContext load_post_context(const CaseOptions& options, const std::filesystem::path& run_dir,
                               Log& log);
