@@ -30,6 +30,7 @@ target_compile_definitions(sphworks_test_support INTERFACE
 add_subdirectory(unit)
 add_subdirectory(apps)
 add_subdirectory(validation)
+add_subdirectory(paraview)
 if(SPHWORKS_BENCH)
   add_subdirectory(bench)
 endif()
