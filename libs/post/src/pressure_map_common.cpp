@@ -19,11 +19,6 @@
 namespace sphworks::post {
 namespace fs = std::filesystem;
 
-Interpolation interpolation_from_case(const io::CaseConfig& cfg, const Vec3& lo, const Vec3& hi) {
-  const solver::Settings s = solver::resolve_settings(cfg, lo, hi);
-  return {s.physics.kernel, s.physics.alpha};
-}
-
 PostContext load_post_context(const CaseOptions& o, const fs::path& run_dir, Log& log) {
   PostContext c;
   if (!o.case_file.empty()) {

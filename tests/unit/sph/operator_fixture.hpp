@@ -50,6 +50,14 @@ inline void add_block(ParticleSet& ps, int x0, int x1, int y0, int y1, int z0, i
       for (int i = x0; i < x1; ++i) add(ps, i, j, k, kind);
 }
 
+// An n x n x n block of fluid over a floor: one wall layer (z in [-dr, 0]) and two fictitious
+// layers under it, all on the lattice.
+inline void add_block_over_floor(ParticleSet& ps, int n) {
+  add_block(ps, 0, n, 0, n, 0, n, Kind::Fluid);
+  add_block(ps, 0, n, 0, n, -1, 0, Kind::Wall);
+  add_block(ps, 0, n, 0, n, -3, -1, Kind::Fictitious);
+}
+
 // A cell grid and the particles sorted into it.
 struct Lattice {
   CellGrid grid;

@@ -32,9 +32,7 @@ constexpr double kG = 9.81;
 // exact hydrostatic density and p = Tait(rho).
 Lattice tank(double support, const sph::Tait& eos, bool linear) {
   ParticleSet ps;
-  add_block(ps, 0, kN, 0, kN, 0, kN, Kind::Fluid);
-  add_block(ps, 0, kN, 0, kN, -1, 0, Kind::Wall);
-  add_block(ps, 0, kN, 0, kN, -3, -1, Kind::Fictitious);
+  add_block_over_floor(ps, kN);
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const double depth = kN * kDr - ps.position[i].z();
     if (ps.kind[i] != Kind::Fluid) continue;

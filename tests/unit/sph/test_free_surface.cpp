@@ -120,9 +120,7 @@ TEST(SphFreeSurface, StillBlockFlagsOuterLayer) {
 TEST(SphFreeSurface, BlockOnWallFloorFlagsTopOnly) {
   for_each_test_kernel([](const auto& kernel, const char* name) {
     ParticleSet ps;
-    add_block(ps, 0, kN, 0, kN, 0, kN, Kind::Fluid);
-    add_block(ps, 0, kN, 0, kN, -1, 0, Kind::Wall);
-    add_block(ps, 0, kN, 0, kN, -3, -1, Kind::Fictitious);
+    add_block_over_floor(ps, kN);
     Lattice s = make_setup(std::move(ps), Vec3(0, 0, -3), Vec3(kN, kN, kN), {true, true, false},
                          kernel.support());
     const std::size_t n = s.ps.size();

@@ -95,9 +95,7 @@ TEST(SphShifting, DisplacedParticleIsPushedBack) {
 // Block of kN^3 fluid over 3 wall layers, periodic x, y: the top layer is the free surface.
 Lattice floor_block(double support) {
   ParticleSet ps;
-  add_block(ps, 0, kN, 0, kN, 0, kN, Kind::Fluid);
-  add_block(ps, 0, kN, 0, kN, -1, 0, Kind::Wall);
-  add_block(ps, 0, kN, 0, kN, -3, -1, Kind::Fictitious);
+  add_block_over_floor(ps, kN);
   // One top-layer particle displaced tangentially by 0.1 dr along x.
   ps.position[5 + kN * (5 + kN * (kN - 1))].x() += 0.1 * kDr;
   return make_setup(std::move(ps), Vec3(0, 0, -3), Vec3(kN, kN, kN + 1), {true, true, false},
@@ -165,9 +163,7 @@ TEST(SphShifting, FreeSurfaceHasNoNormalShift) {
 TEST(SphShifting, WallTangentialShiftsAlongTheFloorOnly) {
   for_each_test_kernel([](const auto& kernel, const char* name) {
     ParticleSet ps;
-    add_block(ps, 0, kN, 0, kN, 0, kN, Kind::Fluid);
-    add_block(ps, 0, kN, 0, kN, -1, 0, Kind::Wall);
-    add_block(ps, 0, kN, 0, kN, -3, -1, Kind::Fictitious);
+    add_block_over_floor(ps, kN);
     for (std::size_t i = 0; i < ps.size(); ++i) {
       if (ps.kind[i] != Kind::Fluid) {
         ps.normal[i] = Vec3(0, 0, 1);

@@ -45,17 +45,11 @@ namespace sphworks::post {
 // ---- shared by the pressure maps, the discharge and the jet ---------------------------------
 
 /// The kernel that carries particle values onto points: the solver's kernel and h = alpha dr
-/// by default (interpolation_from_case), so a map sees what the solver's pressure sums saw.
+/// by default (load_post_context), so a map sees what the solver's pressure sums saw.
 struct Interpolation {
   sph::KernelName kernel = sph::KernelName::Wendland;
   double alpha = 1.5;  ///< h = alpha dr
 };
-
-/// solver.kernel and solver.alpha as sph-solve resolves them (the case's preset filling what the
-/// case leaves at its default). `domain_lo/hi`: the geometry's bounding box (used by the
-/// settings only when the case has no domain.min/max).
-Interpolation interpolation_from_case(const io::CaseConfig& cfg, const Vec3& domain_lo,
-                                      const Vec3& domain_hi);
 
 /// What the commands take from the command line about the case and the kernel.
 struct CaseOptions {
@@ -68,7 +62,9 @@ struct CaseOptions {
 };
 
 /// The case (null without --case) and the kernel resolved: --kernel/--alpha when given, else
-/// the case's (interpolation_from_case, with the bounding box of RUN/surfaces.h5), else the
+/// the case's solver.kernel and solver.alpha as sph-solve resolves them (the case's preset
+/// filling what the case leaves at its default; the bounding box of RUN/surfaces.h5 stands
+/// for a domain the case does not give), else the
 /// `recommended` preset's Wendland, alpha 1.5 (logged, so a run made otherwise is not read
 /// silently with another kernel). InputError for an unknown kernel name or alpha <= 0.
 struct PostContext {
