@@ -4,8 +4,8 @@
 #     bash scripts/make-screenshots.sh RUN_DIR [OUT_DIR] [TIME]
 # e.g. after `sph-run cases/spillway/case.toml --variant coarse`:
 #     bash scripts/make-screenshots.sh runs/spillway/coarse docs/images 6
-# ParaView's Python comes through scripts/pvbatch.sh (Debian 12 cannot install python3-paraview
-# beside python3-vtk9, which libvtk9-dev needs: pvbatch.sh unpacks it into a folder of its own);
+# ParaView's Python comes through scripts/paraview-python.sh (Debian 12 cannot install python3-paraview
+# beside python3-vtk9, which libvtk9-dev needs: paraview-python.sh unpacks it into a folder of its own);
 # xvfb gives pvbatch a display to render on. --swap-packages is accepted and no longer needed.
 set -euo pipefail
 if [[ ${1:-} == --swap-packages ]]; then shift; fi
@@ -21,4 +21,4 @@ if ! command -v xvfb-run >/dev/null; then
 fi
 # pvbatch runs ParaView's Python (the system one, not a virtual environment's).
 PATH=/usr/bin:$PATH xvfb-run -a -s "-screen 0 1600x1000x24" \
-  bash "$here/pvbatch.sh" "$here/screenshots.py" "$run_dir" "$out_dir" ${3:+"$3"}
+  bash "$here/paraview-python.sh" --pvbatch "$here/screenshots.py" "$run_dir" "$out_dir" ${3:+"$3"}

@@ -1,5 +1,5 @@
 # Label `paraview` (not in the default suite: it installs Debian's paraview on first use and
-# fetches its Python modules, scripts/pvbatch.sh): every output of a short run opened with
+# fetches its Python modules, scripts/paraview-python.sh): every output of a short run opened with
 # ParaView's own readers, the solver's XDMF as a time series, and their values checked.
 #     ctest --test-dir build -L paraview --output-on-failure
 add_test(NAME paraview_outputs

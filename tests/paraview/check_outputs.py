@@ -1,6 +1,7 @@
-# Opens a run folder's outputs with ParaView's own readers, as a user's ParaView does, and checks
-# their values (run by pvbatch through scripts/pvbatch.sh; tests/paraview/test_outputs.sh makes
-# the run). Arguments: RUN_DIR RHO0 G LEVEL DR. Exit 1 with one line per failure.
+# Opens a run folder's outputs with ParaView's own readers, as a user's ParaView does, and
+# checks their values (run by pvbatch through scripts/paraview-python.sh;
+# tests/paraview/test_outputs.sh makes the run). Arguments: RUN_DIR RHO0 G LEVEL DR.
+# Exit 1 with one line per failure.
 import glob
 import os
 import sys

@@ -2,8 +2,8 @@
 # The `paraview` test: a short still-tank run through the stages (sph-mesh2particles, sph-wall,
 # sph-solve to 0.03 s with snapshots every 0.01 s, sph-post surface), then ParaView's own readers
 # open every output — the stage .vtu/.vtp files, the solver's particles.xmf as a time series,
-# sph-post's surface.pvd — and check their values (check_outputs.py, under pvbatch through
-# scripts/pvbatch.sh, which fetches ParaView's Python modules on first use).
+# sph-post's surface.pvd — and check their values (check_outputs.py, in pvbatch through
+# scripts/paraview-python.sh, which fetches ParaView's Python modules on first use).
 #     bash tests/paraview/test_outputs.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$(cd "$1" && pwd); src=$(cd "$2" && pwd)
@@ -16,4 +16,4 @@ rm -rf "$run"
   --set output.interval=0.01
 "$build/apps/sph-post/sph-post" surface -q "$run" --case "$case_file"
 # rho0, g, the still water's level and dr of the case.
-bash "$src/scripts/pvbatch.sh" "$src/tests/paraview/check_outputs.py" "$run" 1000 9.81 0.5 0.025
+bash "$src/scripts/paraview-python.sh" --pvbatch "$src/tests/paraview/check_outputs.py" "$run" 1000 9.81 0.5 0.025
