@@ -30,13 +30,11 @@ int surface(const SurfaceArgs& a, Log& log) {
   o.spacing = a.spacing;
   o.level = a.level;
   o.out_dir = a.out;
-  o.periodic.axes = context.periodic;
-  o.periodic.lo = context.domain_lo;
-  o.periodic.hi = context.domain_hi;
+  o.periodic = context.periodic;
   o.periodic_frame = context.domain_frame;
   if (o.periodic.any())
-    log.info("surface: periodic along", context.periodic[0] ? " x" : "",
-             context.periodic[1] ? " y" : "", context.periodic[2] ? " z" : "",
+    log.info("surface: periodic along", o.periodic.axes[0] ? " x" : "",
+             o.periodic.axes[1] ? " y" : "", o.periodic.axes[2] ? " z" : "",
              " (the case's domain.periodic): the surface continues across those faces");
   const auto files = post::write_surface_series(a.run_dir, o, log);
   log.info("surface: ", files.size() - 1, files.size() == 2 ? " surface" : " surfaces",

@@ -20,7 +20,10 @@ def check(ok, what):
 
 
 def fetch(reader, t=None):
-    UpdatePipeline(time=t, proxy=reader) if t is not None else UpdatePipeline(proxy=reader)
+    if t is None:
+        UpdatePipeline(proxy=reader)
+    else:
+        UpdatePipeline(time=t, proxy=reader)
     return servermanager.Fetch(reader)
 
 

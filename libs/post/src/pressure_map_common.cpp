@@ -41,9 +41,9 @@ PostContext load_post_context(const CaseOptions& o, const fs::path& run_dir, Log
     }
     const solver::Settings s = solver::resolve_settings(*c.config, lo, hi, c.domain_frame);
     c.interpolation = {s.physics.kernel, s.physics.alpha};
-    for (int a = 0; a < 3; ++a) c.periodic[a] = s.domain.periodic(a);
-    c.domain_lo = s.domain.min;
-    c.domain_hi = s.domain.max;
+    for (int a = 0; a < 3; ++a) c.periodic.axes[a] = s.domain.periodic(a);
+    c.periodic.lo = s.domain.min;
+    c.periodic.hi = s.domain.max;
   } else if (o.interpolates && (o.kernel.empty() || o.alpha == 0)) {
     log.info("no --case: interpolating with the recommended preset's kernel unless --kernel "
              "and --alpha say otherwise");

@@ -19,6 +19,7 @@
 // merged into one watertight triangle mesh. VTK stays out of this header.
 #include "sphworks/core/particle_set.hpp"
 #include "sphworks/io/particle_file.hpp"
+#include "sphworks/post/pressure_map.hpp"
 #include "sphworks/post/run_folder.hpp"
 #include "sphworks/spatial/cell_grid.hpp"
 #include "sphworks/sph/kernels.hpp"
@@ -100,15 +101,6 @@ class FluidFraction {
   Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();
   std::vector<double> x_, y_, z_, v_, ux_, uy_, uz_;  // cell-sorted, structure of arrays
   std::unique_ptr<spatial::CellGrid> grid_;
-};
-
-/// The periodic axes of a run's domain (the case's domain.periodic) and the domain box, in the
-/// frame of the particles. Water that crosses a periodic face continues on the other side, so
-/// its surface must not be closed there.
-struct PeriodicDomain {
-  std::array<bool, 3> axes{false, false, false};
-  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
-  bool any() const { return axes[0] || axes[1] || axes[2]; }
 };
 
 /// The fluid particles of `ps` and, along each periodic axis of `d`, the images (shifted by one

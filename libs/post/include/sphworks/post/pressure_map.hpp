@@ -51,6 +51,15 @@ struct Interpolation {
   double alpha = 1.5;  ///< h = alpha dr
 };
 
+/// The periodic axes of a run's domain (the case's domain.periodic) and the domain box, in the
+/// frame of some local origin (PostContext::domain_frame). Water that crosses a periodic face continues on the other side, so
+/// its surface must not be closed there.
+struct PeriodicDomain {
+  std::array<bool, 3> axes{false, false, false};
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+  bool any() const { return axes[0] || axes[1] || axes[2]; }
+};
+
 /// What the commands take from the command line about the case and the kernel.
 struct CaseOptions {
   std::string case_file;              ///< "" : no case (sections, lips from the command line)
@@ -72,8 +81,8 @@ struct PostContext {
   Interpolation interpolation;
   /// The case's domain.periodic axes and its domain box, in the frame of `domain_frame` (the
   /// run's surfaces.h5 local origin; zero without one). No case: no periodic axis.
-  std::array<bool, 3> periodic{false, false, false};
-  Vec3 domain_lo = Vec3::Zero(), domain_hi = Vec3::Zero(), domain_frame = Vec3::Zero();
+  PeriodicDomain periodic;
+  Vec3 domain_frame = Vec3::Zero();
 };
 PostContext load_post_context(const CaseOptions& options, const std::filesystem::path& run_dir,
                               Log& log);
