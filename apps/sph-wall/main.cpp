@@ -27,13 +27,13 @@ int run(int argc, char** argv) {
       "behind it, offset along the normals.\n\n"
       "  sph-wall CASE.toml [--variant NAME] [--set KEY=VALUE ...] [--run-dir DIR]\n"
       "  sph-wall --surface FILE --dr D --layers N [--layer-spacing S]\n"
-      "           [--fluid-side inside|outside|up] --out OUT.h5\n\n"
+      "           [--fluid-side inside|outside|up] [--layout surface|lattice] --out OUT.h5\n\n"
       "With a case, reads DIR/surfaces.h5 and DIR/fluid.h5 (from sph-mesh2particles; DIR\n"
       "defaults to runs/<case>/<variant>) and writes DIR/walls.h5 and DIR/walls.vtu. FILE is\n"
       "any mesh, CAD or DEM file sph-mesh2particles reads, or a surfaces.h5. S in metres.\n"
       "Exit codes: 0 success, 2 bad usage or input, 1 runtime failure.",
       "sph-wall"};
-  std::string case_file, variant, run_dir, surface, out_file, side, record;
+  std::string case_file, variant, run_dir, surface, out_file, side, record, layout = "surface";
   std::vector<std::string> sets;
   double dr = 0, spacing = 0, scale = 1, weld = 0;
   int layers = 3;
@@ -47,6 +47,9 @@ int run(int argc, char** argv) {
   app.add_option("--layers", layers, "fictitious layers (with --surface, default 3)");
   app.add_option("--layer-spacing", spacing, "layer spacing in m (with --surface, default dr)");
   app.add_option("--fluid-side", side, "inside, outside or up (with --surface)");
+  app.add_option("--layout", layout,
+                 "surface (wall layer on the surface, default) or lattice (the fluid lattice "
+                 "continued behind it, for the Adami boundary; with --surface)");
   app.add_option("--scale", scale, "scale of the mesh file (with --surface)");
   app.add_option("--weld", weld, "weld vertices closer than TOL m (with --surface)");
   app.add_option("--out", out_file, "output file (with --surface), e.g. walls.h5");
@@ -69,6 +72,8 @@ int run(int argc, char** argv) {
     if (layers < 0 || layers > 16) throw InputError("sph-wall: --layers must be 0..16");
     if (spacing < 0) throw InputError("sph-wall: --layer-spacing must be positive (m)");
     if (out_file.empty()) throw InputError("sph-wall: --surface needs --out OUT.h5");
+    if (layout != "surface" && layout != "lattice")
+      throw InputError("sph-wall: --layout must be surface or lattice, not '" + layout + "'");
     input.surfaces = geometry::surfaces_from_file(surface, side, scale, dr, weld);
     input.options.dr = dr;
     for (std::size_t b = 0; b < input.surfaces.bodies.size(); ++b) {
@@ -78,6 +83,7 @@ int run(int argc, char** argv) {
       s.side = input.surfaces.bodies[b].fluid_side;
       s.layers = layers;
       s.layer_spacing = spacing > 0 ? spacing : dr;
+      if (layout == "lattice") s.layout = geometry::WallLayout::Lattice;
       input.specs.push_back(s);
     }
     out = out_file;

@@ -27,7 +27,7 @@ target_sources(sphworks_geometry PRIVATE src/wall_stage.cpp)
 # --- walls: surface sampling, fictitious layers, edge fill ---
 target_sources(sphworks_geometry PRIVATE
   src/wall_sampling.cpp src/wall_patches.cpp src/wall_curved.cpp src/wall_query.cpp
-  src/wall_gap.cpp)
+  src/wall_gap.cpp src/wall_lattice.cpp)
 
 # --- 2-D convex hull (footprints in sph-post) ---
 target_sources(sphworks_geometry PRIVATE src/convex_hull.cpp)

@@ -33,6 +33,8 @@ sphworks_test(test_sph_kernels SOURCES sph/test_kernels.cpp LIBS sphworks::sph)
 # --- geometry: walls ---
 sphworks_test(test_geometry_walls SOURCES geometry/test_wall_sampling.cpp
   LIBS sphworks::geometry sphworks::sph)
+sphworks_test(test_geometry_walls_lattice SOURCES geometry/test_wall_lattice.cpp
+  LIBS sphworks::geometry sphworks::sph)
 sphworks_test(test_geometry_walls_curved SOURCES geometry/test_wall_curved.cpp
   LIBS sphworks::geometry)
 

@@ -7,12 +7,10 @@
 sphworks_test(test_validation_conservation SOURCES test_conservation.cpp
   LIBS sphworks::solver LABELS validation TIMEOUT 300)
 
-# Still water in a tank (cases/hydrostatic-tank): weight on the tank, p(z), velocity noise.
-# Label `open`: it asserts the issue's acceptance values, which the solver does not meet yet
-# (docs/validation.md "Hydrostatic tank"); the default suite leaves `open` tests out until they
-# pass. Run it with `ctest --test-dir build -L open --output-on-failure`.
+# Still water in a tank (cases/hydrostatic-tank, lattice wall layout): weight on the tank,
+# p(z), velocity noise, at the issue's acceptance values (docs/validation.md "Hydrostatic tank").
 sphworks_test(test_validation_hydrostatic SOURCES test_hydrostatic.cpp LIBS sphworks::io
-              LABELS open TIMEOUT 1200)
+              LABELS validation TIMEOUT 1200)
 add_dependencies(test_validation_hydrostatic sph-mesh2particles sph-wall sph-solve)
 
 # Laminar Poiseuille flow (cases/poiseuille): the laminar viscosity's factor against the parabola.

@@ -159,6 +159,10 @@ GapReport compensate_fluid_gap(ParticleSet& walls, const ParticleSet& fluid,
     ++rep.walls;
     const auto s = spec_of_body.find(walls.body[w]);
     if (s == spec_of_body.end()) continue;
+    if (specs[s->second].layout == WallLayout::Lattice) {  // on the fluid lattice by construction
+      ++rep.on_lattice;
+      continue;
+    }
     const Vec3 q = walls.position[w], n = walls.normal[w];
     double g = std::numeric_limits<double>::infinity();
     // Images of q across the periodic faces it is near (up to 8 with three periodic axes).

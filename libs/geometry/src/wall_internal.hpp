@@ -109,6 +109,7 @@ class PointGrid {
 /// from the angle-weighted pseudo-normal of the nearest feature (face, edge or vertex), which
 /// is exact for closed manifold surfaces (Baerentzen & Aanaes 2005).
 struct SurfacePoint {
+  Vec3 point = Vec3::Zero();  ///< the nearest point of the surface
   double distance = 0;
   bool behind = false;       ///< on the non-fluid side
   bool on_border = false;    ///< nearest feature lies on an open border of the surface
@@ -130,5 +131,18 @@ class SurfaceQuery {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// One node of the lattice layout (WallLayout::Lattice): a fluid-lattice node behind a body.
+struct LatticeNode {
+  Vec3 position, normal;                ///< raw (not wrapped); unit, towards the surface point
+  double depth = 0;                     ///< distance to the surface
+  std::array<std::int64_t, 3> index{};  ///< node origin + (index + 1/2) dr
+};
+
+/// The fluid lattice's nodes (o.lattice_origin + (i + 1/2) o.dr) behind the surface of `q`
+/// (built on `m`), at a depth in (0, reach), whose nearest feature is not on an open border;
+/// on periodic axes only nodes in [domain_min, domain_max) (each node once). In index order.
+std::vector<LatticeNode> lattice_nodes(const WeldedMesh& m, const SurfaceQuery& q,
+                                       const AnalysisOptions& o, double reach);
 
 }  // namespace sphworks::geometry::wall

@@ -63,6 +63,7 @@ SurfacePoint SurfaceQuery::classify(const Vec3& p) const {
     else nonzero = k;
   }
   SurfacePoint r;
+  r.point = c;
   r.distance = (p - c).norm();
   r.triangle = t;
   Vec3 N = I.m->normals[t];

@@ -12,6 +12,9 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace sphworks::geometry {
 
@@ -43,6 +46,7 @@ struct Particle {
   std::int64_t wall = -1; // index of the parent wall particle (face offsets)
   double border = std::numeric_limits<double>::infinity();
   bool alive = true;
+  bool lattice = false;   // of a WallLayout::Lattice body: no face offsets, kBehindSurface
 };
 
 std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
@@ -204,6 +208,14 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
       continue;
     }
     w.query = std::make_unique<wall::SurfaceQuery>(w.mesh);
+    if (spec.layout == WallLayout::Lattice) {  // made below, once every body has its query
+      if (std::abs(w.D - dr) > 1e-9 * dr)
+        throw InputError(input_message(
+            "wall options", place, "the lattice layout puts its layers on the fluid lattice",
+            "leave layer_spacing unset (dr) or use wall_layout = \"surface\""));
+      report.bodies.push_back(br);
+      continue;
+    }
     wall::AnalysisOptions ao{dr, opt.lattice_origin, opt.periodic_axes, opt.domain_min, opt.domain_max,
                              w.N > 0 ? (w.N + 1.0) * w.D : 0.0};
     if (log && w.mesh.triangles.size() > 100000)
@@ -245,6 +257,79 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
     report.bodies.push_back(br);
   }
 
+  // Lattice-layout bodies: the fluid lattice's nodes behind each. Faces in contact with another
+  // body (a box standing on the floor) are left out of the query, so that the nodes inside
+  // the body take their normals from its free faces; a node two lattice bodies share is the
+  // first one's.
+  std::unordered_set<std::string> taken;
+  for (std::size_t s = 0; s < specs.size(); ++s) {
+    if (specs[s].layout != WallLayout::Lattice || !work[s].query) continue;
+    const auto& mesh = surfaces.bodies[specs[s].body_index].mesh;
+    TriangleMesh free_faces;
+    free_faces.vertices = mesh.vertices;
+    for (const auto& tri : mesh.triangles) {
+      const Vec3 c = (mesh.vertices[tri[0]] + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]) / 3.0;
+      bool contact = false;
+      for (std::size_t o = 0; o < specs.size() && !contact; ++o)
+        contact = o != s && work[o].query && work[o].query->distance(c) < 1e-6 * dr;
+      if (!contact) free_faces.triangles.push_back(tri);
+    }
+    const wall::WeldedMesh fm = wall::weld(free_faces);
+    if (fm.triangles.empty()) continue;
+    const wall::SurfaceQuery fq(fm);
+    wall::AnalysisOptions ao{dr, opt.lattice_origin, opt.periodic_axes, opt.domain_min, opt.domain_max, 0.0};
+    const auto nodes = wall::lattice_nodes(fm, fq, ao, (work[s].N + 1.0) * dr);
+    std::unordered_map<std::string, std::size_t> wall_at;  // this body's wall nodes by index
+    auto key = [](const std::array<std::int64_t, 3>& i) {
+      return std::to_string(i[0]) + "," + std::to_string(i[1]) + "," + std::to_string(i[2]);
+    };
+    std::vector<const wall::LatticeNode*> deeper;
+    for (const auto& n : nodes) {
+      if (!taken.insert(key(n.index)).second) {
+        ++report.bodies[s].merged;
+        continue;
+      }
+      if (n.depth >= dr) {
+        deeper.push_back(&n);
+        continue;
+      }
+      Particle p;
+      p.raw = n.position;
+      p.pos = wrapper.wrap(n.position);
+      p.normal = n.normal;
+      p.volume = dr * dr * dr;
+      p.spec = static_cast<int>(s);
+      p.lattice = true;
+      wall_at.emplace(key(n.index), walls.size());
+      walls.push_back(p);
+    }
+    // A node k dr deep (k >= 1) behind a face has its wall node k dr along its normal: its
+    // parent, as for a face offset; behind edges and corners there is none (a fill particle).
+    for (const wall::LatticeNode* n : deeper) {
+      Particle p;
+      p.raw = n->position;
+      p.pos = wrapper.wrap(n->position);
+      p.normal = n->normal;
+      p.volume = dr * dr * dr;
+      p.spec = static_cast<int>(s);
+      p.lattice = true;
+      p.layer = -1;
+      const double k = std::floor(n->depth / dr);
+      const Vec3 t = (n->position + k * dr * n->normal - opt.lattice_origin) / dr;
+      std::array<std::int64_t, 3> ti{};
+      bool on_node = true;
+      for (int a = 0; a < 3; ++a) {
+        ti[a] = static_cast<std::int64_t>(std::llround(t[a] - 0.5));
+        on_node = on_node && std::abs(t[a] - 0.5 - static_cast<double>(ti[a])) < 1e-6;
+      }
+      if (const auto it = on_node ? wall_at.find(key(ti)) : wall_at.end(); it != wall_at.end()) {
+        p.layer = static_cast<int>(k);
+        p.wall = static_cast<std::int64_t>(it->second);
+      }
+      fict.push_back(p);
+    }
+  }
+
   // Face offsets, layer by layer (shallower layers come first and win merges), trimmed where
   // a point is nearer to another part of its own surface than its depth.
   int max_layers = 0;
@@ -254,7 +339,7 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
   for (int k = 1; k <= max_layers; ++k)
     for (std::size_t i = 0; i < walls.size(); ++i) {
       const BodyWork& w = work[walls[i].spec];
-      if (k > w.N) continue;
+      if (k > w.N || walls[i].lattice) continue;
       Particle p = walls[i];
       p.raw = walls[i].raw - (k * w.D) * walls[i].normal;
       p.pos = wrapper.wrap(p.raw);
@@ -396,6 +481,7 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
     const auto o = static_cast<std::size_t>(wall_id[i]);
     out.id[o] = o;
     out.kind[o] = Kind::Wall;
+    out.flags[o] = walls[i].lattice ? flag::kBehindSurface : 0;
     out.body[o] = specs[walls[i].spec].body_index;
     out.parent[o] = -1;
     out.position[o] = walls[i].pos;

@@ -46,6 +46,7 @@ WallStageInput wall_input_from_case(const io::CaseConfig& c, io::SurfaceSet surf
     const bool declared = c.has(k + "type");
     s.layers = declared ? static_cast<int>(c.integer(k + "layers")) : 3;
     s.layer_spacing = declared && c.has(k + "layer_spacing") ? c.real(k + "layer_spacing") : dr;
+    if (declared && c.string(k + "wall_layout") == "lattice") s.layout = WallLayout::Lattice;
     in.specs.push_back(s);
   }
   in.surfaces = std::move(surfaces);

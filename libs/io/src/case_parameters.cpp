@@ -160,6 +160,13 @@ void geometry_section(ParameterTable& t) {
           "sph-wall: distance between successive layers along the normal (the paper's valley: "
           "one layer at 2 dr); default dr.")
             .above(0));
+  t.add(P("geometry.*.wall_layout", T::String, "",
+          "sph-wall: `surface` puts the wall layer on the surface and the layers along the "
+          "normals (made for the dynamic boundary); `lattice` continues the fluid lattice "
+          "behind the surface, (k + 1/2) dr deep with unit volumes, the dummy-particle layout "
+          "the Adami boundary needs to hold still water still (docs/walls.md).")
+            .one_of({"surface", "lattice"})
+            .defaults_to("\"surface\""));
   t.add(P("geometry.*.project_to", T::String, "",
           "Target CRS of a `dem` given in geographic degrees, e.g. \"EPSG:32631\" (UTM zone "
           "31N); the grid is reprojected into it."));

@@ -63,10 +63,12 @@ inline void remember_wall(std::uint32_t* slot_all, float* d2_all, const Vec3* no
 /// plane (deeper means it is beside a convex edge, not leaking through the face: left alone).
 /// Pressure alone does not stop a fast particle in a thin, unpressurised sheet from slipping
 /// between wall particles (seen in the SPHERIC dam break); this puts it back and removes its
-/// velocity into the wall. `slots` are the particle's kWallSlots entries. Returns whether it
-/// moved x.
+/// velocity into the wall. `slots` are the particle's kWallSlots entries. A wall particle of
+/// the lattice layout (flag::kBehindSurface) sits half a spacing behind the surface: its plane
+/// is taken half a spacing in front of it, on the surface. Returns whether it moved x.
 inline bool constrain_to_walls(const std::uint32_t* slots, const Vec3* position,
-                               const Vec3* normal, double dr, Vec3& x, Vec3& u) {
+                               const Vec3* normal, const std::uint8_t* flags, double dr, Vec3& x,
+                               Vec3& u) {
   bool moved = false;
   // The tile: one spacing sideways, not half, because the nearest particle of a face near an
   // edge is often the edge's own particle (filed under another normal), so the face's nearest
@@ -80,9 +82,10 @@ inline bool constrain_to_walls(const std::uint32_t* slots, const Vec3* position,
     const Vec3& nw = normal[w];
     if (nw.squaredNorm() < 0.5) continue;
     const Vec3 rel = x - position[w];
-    const double d = rel.dot(nw);
+    const double along = rel.dot(nw);
+    const double d = along - ((flags[w] & flag::kBehindSurface) ? 0.5 * dr : 0.0);
     if (d >= gap || d < -dr) continue;
-    if ((rel - d * nw).lpNorm<Eigen::Infinity>() > tile) continue;
+    if ((rel - along * nw).lpNorm<Eigen::Infinity>() > tile) continue;
     x += (gap - d) * nw;
     const double un = u.dot(nw);
     if (un < 0) u -= un * nw;
@@ -159,7 +162,7 @@ inline bool settle_position(const Settings& s, const ParticleSet& ps, const std:
                             std::size_t i, Vec3& x, Vec3& u, std::int64_t step, double time,
                             std::vector<std::pair<std::size_t, Vec3>>& fixes,
                             std::int64_t& constrained) {
-  if (constrain_to_walls(slots, ps.position.data(), ps.normal.data(), s.dr, x, u)) {
+  if (constrain_to_walls(slots, ps.position.data(), ps.normal.data(), ps.flags.data(), s.dr, x, u)) {
     fixes.push_back({i, x});
     ++constrained;
   }

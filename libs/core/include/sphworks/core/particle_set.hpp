@@ -23,6 +23,9 @@ std::string_view kind_name(Kind k);
 namespace flag {
 inline constexpr std::uint8_t kFill = 1u << 0;      ///< fictitious particle filling an edge wedge
 inline constexpr std::uint8_t kBuffer = 1u << 1;    ///< inflow buffer particle
+/// Wall particle of the lattice layout (sph-wall `wall_layout = "lattice"`): it sits on the
+/// fluid lattice behind the surface, which lies half a spacing in front of it along its normal.
+inline constexpr std::uint8_t kBehindSurface = 1u << 2;
 }  // namespace flag
 
 /// Scalar type of a field as it is stored in memory and in files.

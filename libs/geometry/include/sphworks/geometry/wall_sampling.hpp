@@ -42,12 +42,23 @@ namespace sphworks::geometry {
 /// (3/8 and 9/8 for D = dr). Slab gives the wall a full slab (f0 = 1), the naive choice.
 enum class WallVolumeRule { EndCorrected, HalfSlab, Slab };
 
+/// Where a body's boundary particles sit. Surface: the wall layer ON the surface and layers
+/// offset along the normals (above; made for the dynamic boundary). Lattice: the fluid
+/// lattice continued into the solid (the dummy particles of Adami et al. 2012): every node
+/// origin + (i + 1/2) dr behind the surface within (N + 1) dr of it, unit volumes dr^3; nodes
+/// less than dr deep are wall particles (flag::kBehindSurface), the others fictitious with
+/// parent the wall node k dr along their normal (flag::kFill with the nearest wall particle
+/// where there is none: behind edges and corners). There `Sum V_b grad W_ab` vanishes for
+/// fluid next to the wall, so a hydrostatic field is in equilibrium (docs/walls.md).
+enum class WallLayout { Surface, Lattice };
+
 struct WallBodySpec {
   std::string name;
   int body_index = 0;                         ///< index into SurfaceSet::bodies
   io::FluidSide side = io::FluidSide::Outside;  ///< checked against the body's winding
   int layers = 3;                             ///< fictitious layers N (0 allowed)
   double layer_spacing = 0;                   ///< D in m; 0 -> dr
+  WallLayout layout = WallLayout::Surface;    ///< Lattice needs D = dr
 };
 
 struct WallOptions {
