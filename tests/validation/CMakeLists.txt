@@ -37,6 +37,11 @@ sphworks_test(test_validation_isph_seed SOURCES test_isph.cpp LIBS sphworks::io
               LABELS open TIMEOUT 900)
 target_compile_definitions(test_validation_isph_seed PRIVATE SPHWORKS_ISPH_SEED)
 add_dependencies(test_validation_isph_seed sph-mesh2particles sph-wall sph-solve)
+# BoomerAMG's iterations at dr, dr/2 and dr/4 (variant quarter, 204k PPE rows, ~3 min): `long`.
+sphworks_test(test_validation_isph_long SOURCES test_isph.cpp LIBS sphworks::io
+              LABELS long TIMEOUT 3600)
+target_compile_definitions(test_validation_isph_long PRIVATE SPHWORKS_ISPH_LONG)
+add_dependencies(test_validation_isph_long sph-mesh2particles sph-wall sph-solve)
 
 # --- sph-solve across MPI ranks: the same particles on 1, 2, 4 ranks, restart on 3 (SPHERIC ci) ---
 sphworks_test(test_validation_mpi SOURCES test_mpi_spheric.cpp

@@ -7,8 +7,9 @@
 //     within 0.1 dr of H every step (volume conservation); no particle lost;
 //   - BoomerAMG's iterations at dr and dr/2: max/min <= 1.5 and <= 20 (Jacobi's printed for
 //     contrast).
-// Built twice (tests/validation/CMakeLists.txt): with SPHWORKS_ISPH_SEED the `seed` preset
-// against twice these limits (label `open`: eq. 24's symmetric corrector is unstable here).
+// Built three times (tests/validation/CMakeLists.txt): with SPHWORKS_ISPH_SEED the `seed` preset
+// against twice these limits (label `open`: eq. 24's symmetric corrector is unstable here); with
+// SPHWORKS_ISPH_LONG only the iterations, at dr, dr/2 and dr/4 (label `long`: 204k PPE rows).
 #include "sphworks/io/checkpoint_file.hpp"
 #include "sphworks/io/particle_file.hpp"
 #include "test_support.hpp"
@@ -31,10 +32,14 @@ using sphworks::test::run_stage;
 namespace {
 
 constexpr double kG = 9.81, kH = 0.5, kRho0 = 1000;
-#ifdef SPHWORKS_ISPH_SEED
+#if defined(SPHWORKS_ISPH_SEED)
 #define ISPH_SUITE IsphHydrostaticTankSeed
 constexpr double kLimit = 2;  // the issue: the seed preset within twice the limits
 const char* const kPreset = " solver.preset=seed ";
+#elif defined(SPHWORKS_ISPH_LONG)
+#define ISPH_SUITE IsphHydrostaticTankLong
+constexpr double kLimit = 1;
+const char* const kPreset = " ";
 #else
 #define ISPH_SUITE IsphHydrostaticTank
 constexpr double kLimit = 1;
@@ -74,7 +79,7 @@ std::vector<double> csv_column(const fs::path& path, const std::string& name) {
 }
 
 // The tank's inner faces: the bounding box of its wall layer.
-void wall_box(const ParticleSet& ps, Vec3& lo, Vec3& hi) {
+[[maybe_unused]] void wall_box(const ParticleSet& ps, Vec3& lo, Vec3& hi) {
   lo = Vec3::Constant(std::numeric_limits<double>::infinity());
   hi = -lo;
   for (std::size_t i = 0; i < ps.size(); ++i)
@@ -86,6 +91,7 @@ void wall_box(const ParticleSet& ps, Vec3& lo, Vec3& hi) {
 
 }  // namespace
 
+#ifndef SPHWORKS_ISPH_LONG
 TEST(ISPH_SUITE, FirstStepPressureIsHydrostatic) {
   const fs::path dir = sphworks::test::scratch_dir();
   // Snapshots every 1e-4 s: the second one holds the pressure of the first solve.
@@ -159,7 +165,8 @@ TEST(ISPH_SUITE, StaysStillForOneSecond) {
   EXPECT_LE(worst, kLimit * 0.1 * dr);
 }
 
-#ifndef SPHWORKS_ISPH_SEED
+#endif  // !SPHWORKS_ISPH_LONG
+#if !defined(SPHWORKS_ISPH_SEED) && !defined(SPHWORKS_ISPH_LONG)
 TEST(ISPH_SUITE, RestartContinuesBitForBit) {
   // 6 steps in one go against 3 + --restart + 3: every field of every particle identical.
   const fs::path a = sphworks::test::scratch_dir() / "straight", b = a.parent_path() / "restarted";
@@ -187,31 +194,48 @@ TEST(ISPH_SUITE, RestartContinuesBitForBit) {
     EXPECT_EQ(csv_column(a / "out/ppe.csv", col), csv_column(b / "out/ppe.csv", col)) << col;
 }
 
+#endif
+#ifndef SPHWORKS_ISPH_SEED
+// Two steps at dr and dr/2 (variant fine), and dr/4 (variant quarter) in the long build, with
+// each preconditioner; iterations from ppe.csv.
 TEST(ISPH_SUITE, AmgIterationsDoNotGrowUnderRefinement) {
-  // Two steps at dr and dr/2 (variant fine) with each preconditioner; iterations from ppe.csv.
-  int amg[2] = {0, 0}, jacobi[2] = {0, 0};
+#ifdef SPHWORKS_ISPH_LONG
+  const std::vector<std::string> variants{"", "fine", "quarter"};
+#else
+  const std::vector<std::string> variants{"", "fine"};
+#endif
+  const std::size_t levels = variants.size();
+  std::vector<int> amg(levels, 0), jacobi(levels, 0);
   int amg_min = 1 << 30, amg_max = 0;
-  for (int level = 0; level < 2; ++level)
+  for (std::size_t level = 0; level < levels; ++level)
     for (const char* pc : {"boomeramg", "jacobi"}) {
       const fs::path dir = sphworks::test::scratch_dir() / (std::to_string(level) + pc);
-      const std::string variant = level == 1 ? "--variant fine" : "";
+      const std::string variant = variants[level].empty() ? "" : "--variant " + variants[level];
       const std::string log = run_tank(
           dir, variant, std::string("solver.ppe_preconditioner=\"") + pc + "\" --until-step 2");
       ASSERT_FALSE(HasFailure()) << log;
       const auto it = csv_column(dir / "out/ppe.csv", "iterations");
+      const auto rows = csv_column(dir / "out/ppe.csv", "rows");
       ASSERT_EQ(it.size(), 2u);
       const int worst = static_cast<int>(std::max(it[0], it[1]));
       (std::string(pc) == "jacobi" ? jacobi : amg)[level] = worst;
-      if (std::string(pc) == "boomeramg")
+      if (std::string(pc) == "boomeramg") {
+        std::cout << "level " << level << ": " << rows.at(0) << " PPE rows\n";
         for (double v : it) {
           amg_min = std::min(amg_min, static_cast<int>(v));
           amg_max = std::max(amg_max, static_cast<int>(v));
         }
+      }
     }
-  std::cout << "PPE iterations (most of 2 steps), dr / dr/2: BoomerAMG " << amg[0] << " / " << amg[1]
-            << ", Jacobi " << jacobi[0] << " / " << jacobi[1] << "\n";
+  std::cout << "PPE iterations (most of 2 steps), dr / dr/2" << (levels > 2 ? " / dr/4" : "")
+            << ": BoomerAMG";
+  for (std::size_t l = 0; l < levels; ++l) std::cout << (l ? " / " : " ") << amg[l];
+  std::cout << ", Jacobi";
+  for (std::size_t l = 0; l < levels; ++l) std::cout << (l ? " / " : " ") << jacobi[l];
+  std::cout << "\n";
   EXPECT_LE(amg_max, 20);
   EXPECT_LE(double(amg_max) / amg_min, 1.5);
-  EXPECT_GT(jacobi[1], jacobi[0]);  // Jacobi grows with the particle count
+  for (std::size_t l = 1; l < levels; ++l)
+    EXPECT_GT(jacobi[l], jacobi[l - 1]);  // Jacobi grows with the particle count
 }
 #endif
