@@ -88,6 +88,35 @@ TEST(SphWall, SurfaceFromTheCommandLine) {
     if (w.kind[i] == Kind::Wall) EXPECT_GT(w.normal[i].dot(w.position[i] - centre), 0.0) << i;
 }
 
+// --layout lattice: the fluid lattice (origin 0) continued inside the block, unit volumes.
+TEST(SphWall, LatticeLayoutFromTheCommandLine) {
+  const auto dir = sphworks::test::scratch_dir();
+  const double dr = 0.05;
+  test::write_stl_binary(dir / "block.stl", geometry::box_mesh(Vec3(0, 0, 0), Vec3(1, 0.6, 0.4)));
+  auto r = run(wall_exe() + " --surface " + quote(dir / "block.stl") +
+               " --dr 0.05 --layers 1 --layout lattice --fluid-side outside --out " +
+               quote(dir / "walls.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto w = io::read_particle_file(dir / "walls.h5").particles;
+  // Inside the block within 2 dr of its faces: all but its core of (20-4) x (12-4) x (8-4) nodes.
+  EXPECT_EQ(w.size(), 20u * 12u * 8u - 16u * 8u * 4u);
+  std::size_t walls = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const Vec3& x = w.position[i];
+    EXPECT_TRUE(x.x() > 0 && x.x() < 1 && x.y() > 0 && x.y() < 0.6 && x.z() > 0 && x.z() < 0.4) << i;
+    EXPECT_NEAR(w.volume[i], dr * dr * dr, 1e-15);
+    if (w.kind[i] == Kind::Wall) {
+      ++walls;
+      EXPECT_EQ(w.flags[i], flag::kBehindSurface) << i;
+    }
+  }
+  // Wall nodes: the outer shell of the block's 20 x 12 x 8 nodes.
+  EXPECT_EQ(walls, 20u * 12u * 8u - 18u * 10u * 6u);
+  expect_refused(run(wall_exe() + " --surface " + quote(dir / "block.stl") +
+                     " --dr 0.05 --layout sideways --out " + quote(dir / "w.h5")),
+                 {"--layout", "surface or lattice"}, dir / "w.h5");
+}
+
 TEST(SphWall, DemTerrainLayersLieBelowTheTerrain) {
   const auto dir = sphworks::test::scratch_dir();
   const int nx = 12, ny = 10;

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -180,8 +181,11 @@ TEST(WallLattice, GradientSumsVanishNextToTheWalls) {
     std::printf("%s layout: max |Sum V grad W| dr = %.3g over the fluid nodes with a full support "
                 "(first layer over the middle of the floor: %.3g)\n",
                 layout == g::WallLayout::Lattice ? "lattice" : "surface", worst, worst_floor);
-    if (layout == g::WallLayout::Lattice) EXPECT_LT(worst, 1e-12);
-    else EXPECT_GT(worst_floor, 0.03);
+    if (layout == g::WallLayout::Lattice) {
+      EXPECT_LT(worst, 1e-12);
+    } else {
+      EXPECT_GT(worst_floor, 0.03);
+    }
   }
 }
 
@@ -208,7 +212,9 @@ TEST(WallLattice, BoxStandingOnTheFloor) {
     ++in_box;
     const Vec3& x = ps.position[p];
     EXPECT_TRUE(x.x() > 0.1 && x.x() < 0.2 && x.y() > 0.1 && x.y() < 0.2 && x.z() > 0 && x.z() < 0.1);
-    if (ps.kind[p] == Kind::Wall) EXPECT_GT(ps.normal[p].z(), -0.5) << "normal from the contact face";
+    if (ps.kind[p] == Kind::Wall) {
+      EXPECT_GT(ps.normal[p].z(), -0.5) << "normal from the contact face";
+    }
   }
   EXPECT_EQ(in_box, 4u * 4u * 4u);  // the box's interior nodes: 4 x 4 x 4, all within 4 dr
 }
@@ -223,4 +229,58 @@ TEST(WallLattice, RefusesALayerSpacingOffTheLattice) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("layer_spacing"), std::string::npos) << e.what();
   }
+}
+
+// A channel periodic along x (its x faces on the domain's faces): every node behind the four
+// other faces within (N + 1) dr, once, and the gradient sums of the fluid lattice inside vanish
+// across the seam too (minimum image).
+TEST(WallLattice, PeriodicChannelAcrossTheSeam) {
+  const double L = 12 * kDr, W = 8 * kDr, H = 6 * kDr;
+  io::SurfaceSet s;
+  io::SurfaceBody ch;
+  ch.name = "channel";
+  ch.fluid_side = io::FluidSide::Inside;
+  ch.mesh = g::box_mesh(Vec3::Zero(), Vec3(L, W, H));
+  g::flip_winding(ch.mesh);
+  s.bodies = {ch};
+  g::WallOptions o = options();
+  o.periodic_axes = {0};
+  o.domain_min = Vec3(0, -1, -1);
+  o.domain_max = Vec3(L, 1, 1);
+  g::WallReport rep;
+  const ParticleSet ps = g::generate_walls(s, {lattice_spec("channel", 0, io::FluidSide::Inside)}, o, rep);
+  std::set<Index> expected, got;
+  for (long i = 0; i < 12; ++i)
+    for (long j = -6; j < 14; ++j)
+      for (long k = -6; k < 12; ++k) {
+        const Vec3 x = kDr * Vec3(i + 0.5, j + 0.5, k + 0.5);
+        const double dy = std::max({0.0, -x.y(), x.y() - W}), dz = std::max({0.0, -x.z(), x.z() - H});
+        if ((dy > 0 || dz > 0) && std::hypot(dy, dz) < (kLayers + 1) * kDr) expected.insert({i, j, k});
+      }
+  for (std::size_t p = 0; p < ps.size(); ++p) {
+    EXPECT_TRUE(got.insert(index_of(ps.position[p], kDr)).second) << "node twice";
+    EXPECT_LT(std::abs(ps.normal[p].x()), 1e-12) << "a normal from a periodic face";
+  }
+  EXPECT_EQ(got, expected);
+  const sph::WendlandKernel Wk(1.5 * kDr);
+  double worst = 0;
+  for (long i = 0; i < 12; ++i)
+    for (long j = 0; j < 8; ++j)
+      for (long k = 0; k < 6; ++k) {
+        const Vec3 a = kDr * Vec3(i + 0.5, j + 0.5, k + 0.5);
+        Vec3 sum = Vec3::Zero();
+        auto add = [&](const Vec3& b, double v) {
+          Vec3 r = a - b;
+          r.x() -= L * std::round(r.x() / L);
+          const double d = r.norm();
+          if (d > 0 && d < Wk.support()) sum += v * Wk.dW(d) / d * r;
+        };
+        for (std::size_t p = 0; p < ps.size(); ++p) add(ps.position[p], ps.volume[p]);
+        for (long i2 = 0; i2 < 12; ++i2)
+          for (long j2 = 0; j2 < 8; ++j2)
+            for (long k2 = 0; k2 < 6; ++k2) add(kDr * Vec3(i2 + 0.5, j2 + 0.5, k2 + 0.5), kDr * kDr * kDr);
+        worst = std::max(worst, sum.norm() * kDr);
+      }
+  std::printf("periodic channel, lattice layout: %zu particles, max |Sum V grad W| dr = %.3g\n", ps.size(), worst);
+  EXPECT_LT(worst, 1e-12);
 }
