@@ -6,6 +6,7 @@
 #include "sphworks/geometry/primitives.hpp"
 #include "sphworks/geometry/wall_sampling.hpp"
 #include "sphworks/sph/kernels.hpp"
+#include "surface_bodies.hpp"
 
 #include <gtest/gtest.h>
 
@@ -30,14 +31,7 @@ Index index_of(const Vec3& x, double dr) {
 
 io::SurfaceSet tank_surfaces() {
   io::SurfaceSet s;
-  io::SurfaceBody tank;
-  tank.name = "tank";
-  tank.fluid_side = io::FluidSide::Inside;
-  tank.closed = false;
-  tank.open_faces = {"+z"};
-  tank.mesh = g::box_mesh(Vec3::Zero(), kTankHi, {"+z"});
-  g::flip_winding(tank.mesh);
-  s.bodies = {tank};
+  s.bodies = {test::open_top_tank("tank", Vec3::Zero(), kTankHi)};
   s.dr = kDr;
   return s;
 }
@@ -194,12 +188,7 @@ TEST(WallLattice, GradientSumsVanishNextToTheWalls) {
 // normal from it (none points down), and no node is given to both bodies.
 TEST(WallLattice, BoxStandingOnTheFloor) {
   io::SurfaceSet s = tank_surfaces();
-  io::SurfaceBody box;
-  box.name = "box";
-  box.fluid_side = io::FluidSide::Outside;
-  box.closed = true;
-  box.mesh = g::box_mesh(Vec3(0.1, 0.1, 0.0), Vec3(0.2, 0.2, 0.1));
-  s.bodies.push_back(box);
+  s.bodies.push_back(test::solid_box("box", Vec3(0.1, 0.1, 0.0), Vec3(0.2, 0.2, 0.1)));
   g::WallReport rep;
   const ParticleSet ps = g::generate_walls(
       s, {lattice_spec("tank", 0, io::FluidSide::Inside), lattice_spec("box", 1, io::FluidSide::Outside)},

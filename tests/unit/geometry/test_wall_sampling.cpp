@@ -5,6 +5,7 @@
 #include "sphworks/geometry/primitives.hpp"
 #include "sphworks/geometry/wall_sampling.hpp"
 #include "sphworks/sph/kernels.hpp"
+#include "surface_bodies.hpp"
 
 #include <gtest/gtest.h>
 
@@ -65,18 +66,7 @@ const Vec3 kTankHi(3.22, 1.0, 1.0);
 
 io::SurfaceSet spheric_surfaces() {
   io::SurfaceSet s;
-  io::SurfaceBody tank;
-  tank.name = "tank";
-  tank.fluid_side = io::FluidSide::Inside;
-  tank.closed = false;
-  tank.open_faces = {"+z"};
-  tank.mesh = g::box_mesh(Vec3::Zero(), kTankHi, {"+z"});
-  g::flip_winding(tank.mesh);
-  io::SurfaceBody box;
-  box.name = "box";
-  box.fluid_side = io::FluidSide::Outside;
-  box.mesh = g::box_mesh(kBoxLo, kBoxHi);
-  s.bodies = {tank, box};
+  s.bodies = {test::open_top_tank("tank", Vec3::Zero(), kTankHi), test::solid_box("box", kBoxLo, kBoxHi)};
   s.dr = kDr;
   return s;
 }
