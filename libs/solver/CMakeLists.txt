@@ -22,3 +22,7 @@ target_sources(sphworks_solver PRIVATE src/isph.cpp src/isph_ranks.cpp src/ppe_s
 
 # --- across MPI ranks: the schemes' side of the decomposition (exchange, balance, agreement) ---
 target_sources(sphworks_solver PRIVATE src/distribution.cpp)
+
+# The pair loops' batched functors (wcsph_passes.hpp) vectorise only if sqrt is a plain
+# instruction: errno from a negative argument (which they never pass) would be a branch per lane.
+target_compile_options(sphworks_solver PRIVATE -fno-math-errno)

@@ -2,6 +2,7 @@
 // The two pair passes of a WCSPH step (design §5; docs/wcsph.md), as functors for
 // spatial::for_each_pair_parallel: each writes data of a and b only. Pairs of two boundary
 // particles are skipped: fixed walls exchange nothing in the dynamic boundary.
+#include "sphworks/spatial/pair_loop.hpp"
 #include "sphworks/sph/wcsph_terms.hpp"
 
 #include "step_guards.hpp"
@@ -13,6 +14,29 @@
 #include <cstdint>
 
 namespace sphworks::solver::detail {
+
+using spatial::detail::PairHits;
+
+/// The batched pair loop's first half (spatial::detail::SymmetricBatch): per pair the kernel
+/// gradient factor F = dW(r)/r (grad_a W_ab = F r_ab; 0 at r = 0) and 1/(r^2 + eta2), in one
+/// loop over contiguous arrays that the compiler runs in SIMD lanes. Their sqrt and
+/// divisions are what bounds a pair loop that takes one pair at a time.
+struct GradientFactors {
+  double F[PairHits::kCapacity], inv[PairHits::kCapacity];
+
+  template <class Kernel>
+  GradientFactors(const Kernel& kernel, const PairHits& h, double eta2) {
+    const Kernel k = kernel;
+    const int n = h.n;
+#pragma omp simd
+    for (int i = 0; i < n; ++i) {
+      const double r2 = h.r2[i];
+      const double r = std::sqrt(r2);
+      F[i] = r2 > 0 ? k.dW_lanes(r) / r : 0.0;
+      inv[i] = 1.0 / (r2 + eta2);
+    }
+  }
+};
 
 /// Momentum: pressure bracket, laminar viscosity, artificial viscosity; force F_ab on a and
 /// -F_ab on b (conservative), and per particle the largest h |u_ab.r_ab|/(r^2+eta^2) (the
@@ -57,6 +81,57 @@ struct MomentumFunctor {
       remember_wall(a, b, r2);
     else if (kind[b] == Kind::Fluid && kind[a] == Kind::Wall)
       remember_wall(b, a, r2);
+  }
+
+  /// All the pairs of particle a at once (spatial::detail::SymmetricBatch).
+  void symmetric_batch(std::size_t a, const PairHits& h) const {
+    const GradientFactors g(kernel, h, mp.eta2());
+    batch_terms(a, h, g);
+  }
+
+  /// operator() over a batch, the same terms pair by pair in the plain loop's order, with a's
+  /// force and viscous rate kept in registers until the end (a store per pair would chain
+  /// every pair to the previous one through memory).
+  void batch_terms(std::size_t a, const PairHits& h, const GradientFactors& g) const {
+    const bool fa = kind[a] == Kind::Fluid;
+    const Vec3 ua = u[a];
+    Vec3 force_a = Vec3::Zero();
+    double visc_a = visc[a];
+    for (int i = 0; i < h.n; ++i) {
+      const std::size_t b = h.b[i];
+      if (!fa && kind[b] != Kind::Fluid) continue;
+      walls(a, b, h.r2[i]);
+      if (!(h.r2[i] > 0)) continue;
+      const Vec3 r_ab(h.d0[i], h.d1[i], h.d2[i]);
+      const Vec3 gw = g.F[i] * r_ab;
+      const double inv = g.inv[i];
+      const double ur = (ua - u[b]).dot(r_ab);
+      const bool mixed = kind[a] != kind[b];
+      const double pres = mixed ? sph::pressure_pair(std::max(p[a], 0.0), rho[a],
+                                                     std::max(p[b], 0.0), rho[b])
+                                : p_rho2[a] + p_rho2[b];
+      double visc_term = 0;
+      if (mp.nu != 0 || mp.alpha_av != 0) {
+        const double urx = ur * inv / (rho[a] + rho[b]);
+        if (mp.nu != 0) visc_term -= (mp.visc_factor * mp.nu) * urx;
+        if (mp.alpha_av != 0 && ur < 0) visc_term -= (2 * mp.alpha_av * mp.c0 * mp.h) * urx;
+      }
+      const double mm = m[a] * m[b];
+      Vec3 F;
+      if (L) {
+        const Vec3 gc = 0.5 * ((L[a] + L[b]) * gw);
+        F = -(mm * pres) * gc - (mm * visc_term) * gw;
+      } else {
+        F = -(mm * (pres + visc_term)) * gw;
+      }
+      force_a += F;
+      force[b] -= F;
+      const double mu = mp.h * std::abs(ur) * inv;
+      visc_a = std::max(visc_a, mu);
+      visc[b] = std::max(visc[b], mu);
+    }
+    force[a] += force_a;
+    visc[a] = visc_a;
   }
 
   /// The forces of a pair with at least one fluid particle, r2 > 0, gw = grad_a W_ab,
@@ -135,6 +210,39 @@ struct ContinuityFunctor {
     drho[a] += da;
     drho[b] += db;
   }
+
+  /// All the pairs of particle a at once (spatial::detail::SymmetricBatch).
+  void symmetric_batch(std::size_t a, const PairHits& h) const {
+    const GradientFactors g(kernel, h, eta2);
+    batch_terms(a, h, g);
+  }
+
+  /// pair() over a batch, in the plain loop's order, with a's rate kept in a register.
+  void batch_terms(std::size_t a, const PairHits& h, const GradientFactors& g) const {
+    const bool fa = kind[a] == Kind::Fluid;
+    const Vec3 ua = u[a];
+    const double ma = m[a], rho_a = rho[a], vol_a = vol[a], rhoh_a = rho_h ? rho_h[a] : 0.0;
+    double da = 0;
+    for (int i = 0; i < h.n; ++i) {
+      const std::size_t b = h.b[i];
+      const bool fb = kind[b] == Kind::Fluid;
+      if (!(fa || fb) || !(h.r2[i] > 0)) continue;
+      const Vec3 r_ab(h.d0[i], h.d1[i], h.d2[i]);
+      const Vec3 gw = g.F[i] * r_ab;
+      const double s = (ua - u[b]).dot(gw);
+      double db = ma * s;
+      da += m[b] * s;
+      if (diffusion && fa && fb) {
+        double psi = rho_a - rho[b];
+        if (rho_h) psi -= rhoh_a - rho_h[b];
+        const double f = diff_coef * psi * r_ab.dot(gw) * g.inv[i];
+        da += vol[b] * f;
+        db -= vol_a * f;
+      }
+      drho[b] += db;
+    }
+    drho[a] += da;
+  }
 };
 
 /// Verlet's single pass: the momentum terms and the continuity (with delta-SPH) of one pair,
@@ -156,6 +264,14 @@ struct MomentumContinuityFunctor {
     const double inv = 1.0 / (r2 + con.eta2);
     mom.pair(a, b, r_ab, gw, inv);
     con.pair(a, b, r_ab, gw, inv);
+  }
+
+  /// All the pairs of particle a at once (spatial::detail::SymmetricBatch): the factors once,
+  /// then the momentum and the continuity sums.
+  void symmetric_batch(std::size_t a, const PairHits& h) const {
+    const GradientFactors g(mom.kernel, h, con.eta2);
+    mom.batch_terms(a, h, g);
+    con.batch_terms(a, h, g);
   }
 };
 

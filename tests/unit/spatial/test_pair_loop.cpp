@@ -106,6 +106,21 @@ std::vector<Pair> brute_pairs(const Scene& s, double radius) {
   return out;
 }
 
+// A functor that takes a particle's pairs in batches (detail::SymmetricBatch): records each as
+// the unordered pair (lower index first, r_ab of that orientation: -r for a swapped one).
+struct BatchRecorder {
+  std::vector<std::vector<Pair>>* per;
+  void symmetric_batch(std::size_t a, const sphworks::spatial::detail::PairHits& h) const {
+    for (int i = 0; i < h.n; ++i) {
+      const std::size_t b = h.b[i];
+      const Vec3 d(h.d0[i], h.d1[i], h.d2[i]);
+      if (a < b) (*per)[a].push_back({a, b, d, h.r2[i]});
+      else (*per)[b].push_back({b, a, Vec3(-d), h.r2[i]});
+    }
+  }
+};
+static_assert(sphworks::spatial::detail::SymmetricBatch<BatchRecorder>);
+
 // One test per combination of periodic axes (0, 1, 2 and 3 periodic).
 class PairLoopPeriodic : public ::testing::TestWithParam<std::array<bool, 3>> {};
 
@@ -154,6 +169,14 @@ TEST_P(PairLoopPeriodic, MatchesBruteForce) {
         got.clear();
         for (const auto& v : per) got.insert(got.end(), v.begin(), v.end());
         expect_same(got, want, what + " for_each_pair_parallel");
+
+        // The batched path (the SIMD filter where the CPU has AVX-512): the same pairs, r_ab
+        // and r2 bit for bit.
+        per.assign(s.pos.size(), {});
+        sphworks::spatial::for_each_pair_parallel(s.grid, s.pos, radius, BatchRecorder{&per}, 2);
+        got.clear();
+        for (const auto& v : per) got.insert(got.end(), v.begin(), v.end());
+        expect_same(got, want, what + " for_each_pair_parallel, batched");
 
         // Gather: both orientations, r_ba = min_image(x_b - x_a) computed directly.
         both.clear();

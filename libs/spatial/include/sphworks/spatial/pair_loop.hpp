@@ -43,6 +43,9 @@
 #include "sphworks/spatial/cell_grid.hpp"
 
 #include <omp.h>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <cstddef>
@@ -197,6 +200,114 @@ inline void pairs_in_range(const Vec3* pos, std::size_t a, const Vec3& xa, std::
   }
 }
 
+// Batched functors. A functor may take all the pairs of one particle a at once:
+//     f.symmetric_batch(a, const PairHits& hits)
+// with the neighbours b (hits.b[k], in the order of the plain loop), r2 and r_ab = x_a - x_b
+// (minimum image) as arrays. Only for functors whose effect is the same for (a, b, r_ab) and
+// (b, a, -r_ab) (the symmetric pair sums), so the swapped ranges need no swap. One pair at a
+// time is bound by the latency of its sqrt and divisions; a particle's ~50-150 pairs in one
+// loop let the compiler run them in SIMD lanes.
+struct PairHits {
+  static constexpr int kCapacity = 512;  // flushed to the functor before it can overflow
+  std::uint32_t b[kCapacity];
+  double r2[kCapacity], d0[kCapacity], d1[kCapacity], d2[kCapacity];
+  int n = 0;
+};
+
+template <class F>
+concept SymmetricBatch = requires(F& f, std::size_t a, const PairHits& hits) {
+  f.symmetric_batch(a, hits);
+};
+
+// The candidates [b0, b1) of particle a (at xa) into `hits`: r_ab = (xa - x_b) - shift and
+// r2 = norm2(r_ab) as every loop computes them, kept when r2 < R2, without a branch per
+// candidate. With AVX-512, eight candidates at a time: their 24 coordinates in three loads,
+// de-interleaved by permutes, and the neighbours compress-stored (the same values: the
+// subtraction is the scalar one, the sum of squares in norm2's order of fused operations).
+template <bool Shifted>
+inline void filter_into(const Vec3* pos, const Vec3& xa, std::size_t b0, std::size_t b1,
+                        const Vec3& shift, double R2, PairHits& hits) {
+  int n = hits.n;
+  std::size_t b = b0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  {
+    const __m512i ix = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0);
+    const __m512i ix2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13);  // x of 6, 7 from c
+    const __m512i iy = _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0);
+    const __m512i iy2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14);
+    const __m512i iz = _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0);
+    const __m512i iz2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);
+    const __m512d ax = _mm512_set1_pd(xa.x()), ay = _mm512_set1_pd(xa.y()), az = _mm512_set1_pd(xa.z());
+    const __m512d sx = _mm512_set1_pd(shift.x()), sy = _mm512_set1_pd(shift.y()),
+                  sz = _mm512_set1_pd(shift.z());
+    const __m512d r2max = _mm512_set1_pd(R2);
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    for (; b + 8 <= b1; b += 8) {
+      const double* q = pos[b].data();
+      const __m512d c0 = _mm512_loadu_pd(q), c1 = _mm512_loadu_pd(q + 8), c2 = _mm512_loadu_pd(q + 16);
+      // x: c0[0,3,6], c1[1,4,7], c2[2,5]; y: c0[1,4,7], c1[2,5], c2[0,3,6]; z: c0[2,5], ...
+      const __m512d x = _mm512_permutex2var_pd(_mm512_permutex2var_pd(c0, ix, c1), ix2, c2);
+      const __m512d y = _mm512_permutex2var_pd(_mm512_permutex2var_pd(c0, iy, c1), iy2, c2);
+      const __m512d z = _mm512_permutex2var_pd(_mm512_permutex2var_pd(c0, iz, c1), iz2, c2);
+      __m512d dx = _mm512_sub_pd(ax, x), dy = _mm512_sub_pd(ay, y), dz = _mm512_sub_pd(az, z);
+      if constexpr (Shifted) {
+        dx = _mm512_sub_pd(dx, sx);
+        dy = _mm512_sub_pd(dy, sy);
+        dz = _mm512_sub_pd(dz, sz);
+      }
+      const __m512d r2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy)));
+      const __mmask8 k = _mm512_cmp_pd_mask(r2, r2max, _CMP_LT_OQ);
+      if (!k) continue;
+      const __m256i idx = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(b)), lane);
+      _mm256_mask_compressstoreu_epi32(hits.b + n, k, idx);
+      _mm512_mask_compressstoreu_pd(hits.r2 + n, k, r2);
+      _mm512_mask_compressstoreu_pd(hits.d0 + n, k, dx);
+      _mm512_mask_compressstoreu_pd(hits.d1 + n, k, dy);
+      _mm512_mask_compressstoreu_pd(hits.d2 + n, k, dz);
+      n += __builtin_popcount(k);
+    }
+  }
+#endif
+  for (; b < b1; ++b) {
+    Vec3 d = xa - pos[b];
+    if constexpr (Shifted) d -= shift;
+    const double r2 = norm2(d);
+    hits.b[n] = static_cast<std::uint32_t>(b);
+    hits.r2[n] = r2;
+    hits.d0[n] = d.x();
+    hits.d1[n] = d.y();
+    hits.d2[n] = d.z();
+    n += r2 < R2 ? 1 : 0;
+  }
+  hits.n = n;
+}
+
+// Appends the neighbours of a among [begin, end) to `hits`, flushing them to f when the
+// buffer could overflow.
+template <bool Shifted, class F>
+inline void collect_range(const Vec3* pos, std::size_t a, const Vec3& xa, std::size_t begin,
+                          std::size_t end, const Vec3& shift, double R2, PairHits& hits, F& f) {
+  for (std::size_t b0 = begin; b0 < end; b0 += kFilterChunk) {
+    const std::size_t b1 = std::min(end, b0 + kFilterChunk);
+    if (hits.n > PairHits::kCapacity - static_cast<int>(kFilterChunk)) {
+      f.symmetric_batch(a, hits);
+      hits.n = 0;
+    }
+    filter_into<Shifted>(pos, xa, b0, b1, shift, R2, hits);
+  }
+}
+
+template <class F>
+inline void collect_ranges(const Vec3* pos, std::size_t a, const Vec3& xa, const Range* ranges,
+                           int nr, double R2, PairHits& hits, F& f) {
+  for (int k = 0; k < nr; ++k) {
+    const Range& r = ranges[k];
+    if (r.begin == r.end) continue;
+    if (r.shifted) collect_range<true>(pos, a, xa, r.begin, r.end, r.shift, R2, hits, f);
+    else collect_range<false>(pos, a, xa, r.begin, r.end, r.shift, R2, hits, f);
+  }
+}
+
 // The pairs of particle a (at xa) with the ranges of a stencil.
 template <class F>
 inline void pairs_in_ranges(const Vec3* pos, std::size_t a, const Vec3& xa, const Range* ranges,
@@ -236,11 +347,23 @@ inline void half_cell(const CellGrid& g, std::span<const CellGrid::Index> cs, co
   };
   if (!own_wet && wet_stencil() == 0) return;
   const Vec3 zero = Vec3::Zero();
-  for (std::size_t a = a0; a < a1; ++a) {
-    const Vec3 xa = pos[a];
-    if (own_wet) pairs_in_range<false, false>(pos, a, xa, a + 1, a1, zero, R2, f);
-    if (!active || active->wet_particle(a)) pairs_in_ranges(pos, a, xa, ranges, nr, R2, f);
-    else pairs_in_ranges(pos, a, xa, wet_ranges, wet_stencil(), R2, f);
+  if constexpr (SymmetricBatch<F>) {
+    PairHits hits;
+    for (std::size_t a = a0; a < a1; ++a) {
+      const Vec3 xa = pos[a];
+      hits.n = 0;
+      if (own_wet) collect_range<false>(pos, a, xa, a + 1, a1, zero, R2, hits, f);
+      if (!active || active->wet_particle(a)) collect_ranges(pos, a, xa, ranges, nr, R2, hits, f);
+      else collect_ranges(pos, a, xa, wet_ranges, wet_stencil(), R2, hits, f);
+      if (hits.n > 0) f.symmetric_batch(a, hits);
+    }
+  } else {
+    for (std::size_t a = a0; a < a1; ++a) {
+      const Vec3 xa = pos[a];
+      if (own_wet) pairs_in_range<false, false>(pos, a, xa, a + 1, a1, zero, R2, f);
+      if (!active || active->wet_particle(a)) pairs_in_ranges(pos, a, xa, ranges, nr, R2, f);
+      else pairs_in_ranges(pos, a, xa, wet_ranges, wet_stencil(), R2, f);
+    }
   }
 }
 

@@ -10,6 +10,7 @@
 //     W = sigma (1 - 1.5q^2 + 0.75q^3) for q < 1, sigma 0.25(2-q)^3 for 1 <= q < 2.
 //   Wendland C2, support 2h, sigma = 21/(16 pi h^3): W = sigma (1-q/2)^4 (2q+1).
 // Each integrates to 1 over R^3 and vanishes (with its derivative) at the support radius.
+#include <algorithm>
 #include <numbers>
 #include <optional>
 #include <string_view>
@@ -42,9 +43,11 @@ struct QuarticKernel {
   static constexpr KernelName name = KernelName::Quartic;
   static constexpr double kSupportFactor = 2.5;  ///< support radius / h
   double h;
-  double sigma;  ///< 1/(20 pi h^3)
+  double sigma;      ///< 1/(20 pi h^3)
+  double dw_factor;  ///< -4 sigma / h, once: a pair loop would divide again for every pair
 
-  explicit constexpr QuarticKernel(double h_) : h(h_), sigma(1.0 / (20.0 * std::numbers::pi * h_ * h_ * h_)) {}
+  explicit constexpr QuarticKernel(double h_)
+      : h(h_), sigma(1.0 / (20.0 * std::numbers::pi * h_ * h_ * h_)), dw_factor(-4.0 * sigma / h) {}
   constexpr double support() const { return kSupportFactor * h; }
 
   // The cut-off also tests r against support(): (2.5h)/h rounds below 2.5 for about 2% of h
@@ -64,7 +67,16 @@ struct QuarticKernel {
     double s = p3(2.5 - q);
     if (q < 1.5) s -= 5.0 * p3(1.5 - q);
     if (q < 0.5) s += 10.0 * p3(0.5 - q);
-    return -4.0 * sigma / h * s;
+    return dw_factor * s;
+  }
+  /// dW without branches, for SIMD pair loops (r < support(); pieces that are off add an
+  /// exact zero, so the values equal dW's bit for bit).
+  constexpr double dW_lanes(double r) const {
+    const double q = r / h;
+    double s = p3(2.5 - q);
+    s -= 5.0 * p3(std::max(1.5 - q, 0.0));
+    s += 10.0 * p3(std::max(0.5 - q, 0.0));
+    return dw_factor * s;
   }
 
  private:
@@ -96,6 +108,13 @@ struct CubicKernel {
     const double t = 2.0 - q;
     return -0.75 * sigma / h * t * t;
   }
+  /// dW without branches, for SIMD pair loops (r < support(); the same values as dW).
+  constexpr double dW_lanes(double r) const {
+    const double q = r / h;
+    const double t = 2.0 - q;
+    const double inner = sigma / h * (-3.0 * q + 2.25 * q * q), outer = -0.75 * sigma / h * t * t;
+    return q < 1.0 ? inner : outer;
+  }
 };
 
 /// Wendland C2, support 2h.
@@ -119,6 +138,12 @@ struct WendlandKernel {
   constexpr double dW(double r) const {
     const double q = r / h;
     if (q >= 2.0) return 0.0;
+    const double t = 1.0 - 0.5 * q;
+    return -5.0 * sigma / h * q * t * t * t;
+  }
+  /// dW without branches, for SIMD pair loops (r < support(); the same values as dW).
+  constexpr double dW_lanes(double r) const {
+    const double q = r / h;
     const double t = 1.0 - 0.5 * q;
     return -5.0 * sigma / h * q * t * t * t;
   }
