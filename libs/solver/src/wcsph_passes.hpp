@@ -1,7 +1,10 @@
 #pragma once
-// The two pair passes of a WCSPH step (design §5; docs/wcsph.md), as functors for
-// spatial::for_each_pair_parallel: each writes data of a and b only. Pairs of two boundary
-// particles are skipped: fixed walls exchange nothing in the dynamic boundary.
+// The two pair passes of a WCSPH step (design §5; docs/wcsph.md), as batched functors for
+// spatial::for_each_pair_parallel (docs/neighbours.md "Batched functors": all the pairs of a
+// particle at once): each writes data of a and b only. Pairs of two boundary particles are
+// skipped: fixed walls exchange nothing in the dynamic boundary. The terms are those of
+// sph/wcsph_terms.hpp, with the divisions shared: one 1/(r2 + eta2) and one 1/(rho_a + rho_b)
+// per pair, p/rho^2 and m/rho per particle.
 #include "sphworks/spatial/pair_loop.hpp"
 #include "sphworks/sph/wcsph_terms.hpp"
 
@@ -66,15 +69,6 @@ struct MomentumFunctor {
     detail::remember_wall(slot, slot_d2, normal, f, w, r2);
   }
 
-  [[gnu::always_inline]] void operator()(std::size_t a, std::size_t b, const Vec3& r_ab,
-                                         double r2) const {
-    if (kind[a] != Kind::Fluid && kind[b] != Kind::Fluid) return;
-    walls(a, b, r2);
-    if (!(r2 > 0)) return;
-    const double r = std::sqrt(r2);
-    pair(a, b, r_ab, (kernel.dW(r) / r) * r_ab, 1.0 / (r2 + mp.eta2()));
-  }
-
   /// The wall slots of a fluid-wall pair (any pair with a fluid particle may be passed).
   [[gnu::always_inline]] void walls(std::size_t a, std::size_t b, double r2) const {
     if (kind[a] == Kind::Fluid && kind[b] == Kind::Wall)
@@ -89,9 +83,11 @@ struct MomentumFunctor {
     batch_terms(a, h, g);
   }
 
-  /// operator() over a batch, the same terms pair by pair in the plain loop's order, with a's
-  /// force and viscous rate kept in registers until the end (a store per pair would chain
-  /// every pair to the previous one through memory).
+  /// The forces of the batch's pairs that have a fluid particle, pair by pair in the loop's
+  /// order, with a's force and viscous rate kept in registers until the end (a store per pair
+  /// would chain every pair to the previous one through memory). Fluid-boundary pairs: a fluid
+  /// particle in tension is not pulled into the wall (its pressure counts from 0 there; the
+  /// wall's is >= 0 already); still antisymmetric in a, b.
   void batch_terms(std::size_t a, const PairHits& h, const GradientFactors& g) const {
     const bool fa = kind[a] == Kind::Fluid;
     const Vec3 ua = u[a];
@@ -133,40 +129,6 @@ struct MomentumFunctor {
     force[a] += force_a;
     visc[a] = visc_a;
   }
-
-  /// The forces of a pair with at least one fluid particle, r2 > 0, gw = grad_a W_ab,
-  /// inv = 1/(r2 + eta2). The terms of sph/wcsph_terms.hpp with the divisions shared (one
-  /// 1/(r2 + eta2), one 1/(rho_a + rho_b) per pair; p/rho^2 per particle).
-  [[gnu::always_inline]] void pair(std::size_t a, std::size_t b, const Vec3& r_ab,
-                                   const Vec3& gw, double inv) const {
-    const Vec3 u_ab = u[a] - u[b];
-    const double ur = u_ab.dot(r_ab);
-    // Fluid-boundary pairs: a fluid particle in tension is not pulled into the wall (its
-    // pressure counts from 0 there; the wall's is >= 0 already). Still antisymmetric in a, b.
-    const bool mixed = kind[a] != kind[b];  // one of them is fluid (the caller checked)
-    const double pres = mixed ? sph::pressure_pair(std::max(p[a], 0.0), rho[a],
-                                                   std::max(p[b], 0.0), rho[b])
-                              : p_rho2[a] + p_rho2[b];
-    double visc_term = 0;
-    if (mp.nu != 0 || mp.alpha_av != 0) {
-      const double urx = ur * inv / (rho[a] + rho[b]);  // (u.r)/((r^2+eta^2)(rho_a+rho_b))
-      if (mp.nu != 0) visc_term -= (mp.visc_factor * mp.nu) * urx;
-      if (mp.alpha_av != 0 && ur < 0) visc_term -= (2 * mp.alpha_av * mp.c0 * mp.h) * urx;
-    }
-    const double mm = m[a] * m[b];
-    Vec3 F;
-    if (L) {
-      const Vec3 gc = 0.5 * ((L[a] + L[b]) * gw);
-      F = -(mm * pres) * gc - (mm * visc_term) * gw;
-    } else {
-      F = -(mm * (pres + visc_term)) * gw;
-    }
-    force[a] += F;
-    force[b] -= F;
-    const double mu = mp.h * std::abs(ur) * inv;
-    visc[a] = std::max(visc[a], mu);
-    visc[b] = std::max(visc[b], mu);
-  }
 };
 
 /// Continuity with the velocities `u` (symplectic: u_{n+1}; Verlet: u_n), plus delta-SPH on fluid-fluid pairs (rho_h null:
@@ -185,39 +147,14 @@ struct ContinuityFunctor {
   const double* rho_h;
   double* drho;
 
-  [[gnu::always_inline]] void operator()(std::size_t a, std::size_t b, const Vec3& r_ab,
-                                         double r2) const {
-    if (kind[a] != Kind::Fluid && kind[b] != Kind::Fluid) return;
-    if (!(r2 > 0)) return;
-    const double r = std::sqrt(r2);
-    pair(a, b, r_ab, (kernel.dW(r) / r) * r_ab, 1.0 / (r2 + eta2));
-  }
-
-  /// The density rates of a pair with at least one fluid particle, r2 > 0, gw = grad_a W_ab,
-  /// inv = 1/(r2 + eta2).
-  [[gnu::always_inline]] void pair(std::size_t a, std::size_t b, const Vec3& r_ab,
-                                   const Vec3& gw, double inv) const {
-    const bool fa = kind[a] == Kind::Fluid, fb = kind[b] == Kind::Fluid;
-    const double s = (u[a] - u[b]).dot(gw);
-    double da = m[b] * s, db = m[a] * s;
-    if (diffusion && fa && fb) {
-      double psi = rho[a] - rho[b];
-      if (rho_h) psi -= rho_h[a] - rho_h[b];
-      const double f = diff_coef * psi * r_ab.dot(gw) * inv;
-      da += vol[b] * f;
-      db -= vol[a] * f;
-    }
-    drho[a] += da;
-    drho[b] += db;
-  }
-
   /// All the pairs of particle a at once (spatial::detail::SymmetricBatch).
   void symmetric_batch(std::size_t a, const PairHits& h) const {
     const GradientFactors g(kernel, h, eta2);
     batch_terms(a, h, g);
   }
 
-  /// pair() over a batch, in the plain loop's order, with a's rate kept in a register.
+  /// The density rates of the batch's pairs that have a fluid particle, in the loop's order,
+  /// with a's rate kept in a register; delta-SPH on fluid-fluid pairs.
   void batch_terms(std::size_t a, const PairHits& h, const GradientFactors& g) const {
     const bool fa = kind[a] == Kind::Fluid;
     const Vec3 ua = u[a];
@@ -245,26 +182,13 @@ struct ContinuityFunctor {
   }
 };
 
-/// Verlet's single pass: the momentum terms and the continuity (with delta-SPH) of one pair,
+/// Verlet's single pass: the momentum terms and the continuity (with delta-SPH) of each pair,
 /// both from the state at t_n, sharing r and grad W. The continuity part sees the velocities
 /// of `con.u` (the particles' own: walls at rest), the viscous terms those of `mom.u`.
 template <class Kernel>
 struct MomentumContinuityFunctor {
   MomentumFunctor<Kernel> mom;
   ContinuityFunctor<Kernel> con;
-
-  [[gnu::always_inline]] void operator()(std::size_t a, std::size_t b, const Vec3& r_ab,
-                                         double r2) const {
-    const Kind* kind = mom.kind;
-    if (kind[a] != Kind::Fluid && kind[b] != Kind::Fluid) return;
-    mom.walls(a, b, r2);
-    if (!(r2 > 0)) return;
-    const double r = std::sqrt(r2);
-    const Vec3 gw = (mom.kernel.dW(r) / r) * r_ab;
-    const double inv = 1.0 / (r2 + con.eta2);
-    mom.pair(a, b, r_ab, gw, inv);
-    con.pair(a, b, r_ab, gw, inv);
-  }
 
   /// All the pairs of particle a at once (spatial::detail::SymmetricBatch): the factors once,
   /// then the momentum and the continuity sums.
