@@ -94,15 +94,18 @@ def log_summary(run):
     if not log.exists():
         return "no logs/solve.log (not run through sph-run)"
     text = log.read_text(errors="replace")
-    lost = [int(n) for n in re.findall(r"(\d+) fluid particles left through open faces\n", text)]
-    seconds = 0.0
+    lost = [int(n) for n in re.findall(r"done: [^\n]*?(\d+) fluid particles left through open faces", text)]
+    per_run = []  # wall time of each invocation (a paused process counts its pause)
     for d in re.findall(r"done: .*? steps in ([^,]+),", text):
+        seconds = 0.0
         for value, unit in re.findall(r"([0-9.]+) (h|min|s)\b", d):
             seconds += float(value) * {"h": 3600, "min": 60, "s": 1}[unit]
+        per_run.append(seconds)
     guards = re.findall(r"(?m)^.*(?:would leave|non-finite|fell below).*$", text)
+    runs = " + ".join(f"{x / 3600:.2f}" for x in per_run) or "n/a"
     return (f"fluid particles lost through open faces: {sum(lost) if lost else 'n/a'} "
             f"(over {len(lost)} invocation(s)); guards: {len(guards)}; "
-            f"solver wall time {seconds / 3600:.2f} h")
+            f"solver wall time {sum(per_run) / 3600:.2f} h ({runs} h per invocation)")
 
 
 def main():
