@@ -261,7 +261,18 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
   // body (a box standing on the floor) are left out of the query, so that the nodes inside
   // the body take their normals from its free faces; a node two lattice bodies share is the
   // first one's.
-  std::unordered_set<std::string> taken;
+  // Lattice indices packed into one key (21 bits per axis, offset to non-negative: a million
+  // nodes per axis either side of the origin).
+  auto key = [](const std::array<std::int64_t, 3>& i) {
+    constexpr std::int64_t kOffset = 1 << 20;
+    for (std::int64_t v : i)
+      if (v < -kOffset || v >= kOffset)
+        throw Error("wall generation: a lattice-layout node more than 2^20 spacings from the lattice origin");
+    return (static_cast<std::uint64_t>(i[0] + kOffset) << 42) |
+           (static_cast<std::uint64_t>(i[1] + kOffset) << 21) |
+           static_cast<std::uint64_t>(i[2] + kOffset);
+  };
+  std::unordered_set<std::uint64_t> taken;
   for (std::size_t s = 0; s < specs.size(); ++s) {
     if (specs[s].layout != WallLayout::Lattice || !work[s].query) continue;
     const auto& mesh = surfaces.bodies[specs[s].body_index].mesh;
@@ -279,10 +290,7 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
     const wall::SurfaceQuery fq(fm);
     wall::AnalysisOptions ao{dr, opt.lattice_origin, opt.periodic_axes, opt.domain_min, opt.domain_max, 0.0};
     const auto nodes = wall::lattice_nodes(fm, fq, ao, (work[s].N + 1.0) * dr);
-    std::unordered_map<std::string, std::size_t> wall_at;  // this body's wall nodes by index
-    auto key = [](const std::array<std::int64_t, 3>& i) {
-      return std::to_string(i[0]) + "," + std::to_string(i[1]) + "," + std::to_string(i[2]);
-    };
+    std::unordered_map<std::uint64_t, std::size_t> wall_at;  // this body's wall nodes by index
     std::vector<const wall::LatticeNode*> deeper;
     for (const auto& n : nodes) {
       if (!taken.insert(key(n.index)).second) {

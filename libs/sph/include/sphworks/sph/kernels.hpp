@@ -62,15 +62,11 @@ struct QuarticKernel {
   }
   /// dW/dr (<= 0).
   constexpr double dW(double r) const {
-    const double q = r / h;
-    if (q >= 2.5 || r >= support()) return 0.0;
-    double s = p3(2.5 - q);
-    if (q < 1.5) s -= 5.0 * p3(1.5 - q);
-    if (q < 0.5) s += 10.0 * p3(0.5 - q);
-    return dw_factor * s;
+    if (r / h >= 2.5 || r >= support()) return 0.0;
+    return dW_lanes(r);
   }
-  /// dW without branches, for SIMD pair loops (r < support(); pieces that are off add an
-  /// exact zero, so the values equal dW's bit for bit).
+  /// dW inside the support, without branches (SIMD pair loops take it directly): the inner
+  /// pieces enter through max(., 0), so a piece that is off adds an exact zero.
   constexpr double dW_lanes(double r) const {
     const double q = r / h;
     double s = p3(2.5 - q);
@@ -101,14 +97,8 @@ struct CubicKernel {
     const double t = 2.0 - q;
     return sigma * 0.25 * t * t * t;
   }
-  constexpr double dW(double r) const {
-    const double q = r / h;
-    if (q >= 2.0) return 0.0;
-    if (q < 1.0) return sigma / h * (-3.0 * q + 2.25 * q * q);
-    const double t = 2.0 - q;
-    return -0.75 * sigma / h * t * t;
-  }
-  /// dW without branches, for SIMD pair loops (r < support(); the same values as dW).
+  constexpr double dW(double r) const { return r / h >= 2.0 ? 0.0 : dW_lanes(r); }
+  /// dW inside the support, without branches (SIMD pair loops take it directly).
   constexpr double dW_lanes(double r) const {
     const double q = r / h;
     const double t = 2.0 - q;
@@ -135,13 +125,8 @@ struct WendlandKernel {
     return sigma * (t * t) * (t * t) * (2.0 * q + 1.0);
   }
   /// d/dq [(1-q/2)^4 (2q+1)] = -5 q (1-q/2)^3.
-  constexpr double dW(double r) const {
-    const double q = r / h;
-    if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q;
-    return -5.0 * sigma / h * q * t * t * t;
-  }
-  /// dW without branches, for SIMD pair loops (r < support(); the same values as dW).
+  constexpr double dW(double r) const { return r / h >= 2.0 ? 0.0 : dW_lanes(r); }
+  /// dW inside the support, without branches (SIMD pair loops take it directly).
   constexpr double dW_lanes(double r) const {
     const double q = r / h;
     const double t = 1.0 - 0.5 * q;
