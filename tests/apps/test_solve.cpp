@@ -95,6 +95,28 @@ TEST(SphSolve, GuardStopFace) {
   EXPECT_GT(ck.state.integers.at("step"), 0);
 }
 
+// Verlet forms u_{n+1} over u_{n-1}: a guard that fails in a Verlet step leaves a checkpoint
+// of the last good step without the t_{n-1} arrays, from which a restart begins with an Euler
+// step and runs on (here into the same stop face).
+TEST(SphSolve, GuardInAVerletStepDropsItsHistoryAndTheCheckpointRestarts) {
+  const auto dir = sphworks::test::scratch_dir();
+  const auto c = block_run(dir, Vec3(0, 0, 2), "stop_faces = [\"+z\"]\n");
+  const std::string verlet = "--set solver.time_scheme=verlet --set solver.verlet_euler_every=1000";
+  const auto r = run(solve(dir, c, verlet));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("through the stop face +z"), std::string::npos) << r.output;
+  const auto ck = io::read_checkpoint(dir / "out/checkpoint.h5");
+  const auto step = ck.state.integers.at("step");
+  EXPECT_GT(step, 1);  // a Verlet step (not the first, Euler, one) failed
+  EXPECT_EQ(ck.state.arrays.count("verlet_velocity"), 0u);
+  EXPECT_EQ(ck.state.arrays.count("verlet_density"), 0u);
+  for (const Vec3& x : ck.particles.particles.position) EXPECT_LE(x.z(), 0.1);
+  const auto again = run(solve(dir, c, verlet + " --restart"));
+  EXPECT_EQ(again.exit_code, 1) << again.output;
+  EXPECT_NE(again.output.find("through the stop face +z"), std::string::npos) << again.output;
+  EXPECT_GE(io::read_checkpoint(dir / "out/checkpoint.h5").state.integers.at("step"), step);
+}
+
 TEST(SphSolve, GuardNonFiniteVelocity) {
   const auto dir = sphworks::test::scratch_dir();
   const auto c = block_run(dir, Vec3::Zero(), "", 1);

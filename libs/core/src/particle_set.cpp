@@ -69,6 +69,12 @@ void ParticleSet::reserve(std::size_t n) {
 
 void ParticleSet::append(const ParticleSet& other) {
   other.check_consistent();
+  // Exactly the room needed: insert() would grow each field to twice its old length (the
+  // solver appends the walls to the fluid once, and that slack stayed for the whole run).
+  if (size() + other.size() > id.capacity()) {
+    const std::size_t n = size() + other.size();
+    for_each_field([n](const FieldInfo&, auto& v) { v.reserve(n); });
+  }
   // Visit both sets' fields in lockstep: the registry order is the same for both.
   std::size_t k = 0;
   std::array<const void*, kFields.size()> src{};
@@ -86,21 +92,19 @@ void ParticleSet::permute(std::span<const std::size_t> perm) {
   const std::size_t n = size(), m = perm.size();
   for (std::size_t p : perm)
     if (p >= n) throw Error("ParticleSet::permute: index out of range");
-  // The solver permutes every step: gather each field through one reused buffer (3 doubles
-  // per particle, the largest field) instead of allocating a new vector per field.
-  permute_buffer_.resize(3 * m);
+  // The solver permutes every step: gather each field through one reused buffer of one double
+  // per particle. A Vec3 field goes a component at a time: all x are gathered before any x is
+  // overwritten, and the other components are still in place (8 bytes a particle, not 24).
+  permute_buffer_.resize(m);
   double* buf = permute_buffer_.data();
   for_each_field([&](const FieldInfo&, auto& v) {
     using T = typename std::decay_t<decltype(v)>::value_type;
     if constexpr (std::is_same_v<T, Vec3>) {
-      for (std::size_t i = 0; i < m; ++i) {
-        const Vec3& x = v[perm[i]];
-        buf[3 * i] = x.x();
-        buf[3 * i + 1] = x.y();
-        buf[3 * i + 2] = x.z();
+      for (int k = 0; k < 3; ++k) {
+        for (std::size_t i = 0; i < m; ++i) buf[i] = v[perm[i]][k];
+        for (std::size_t i = 0; i < m; ++i) v[i][k] = buf[i];
       }
       v.resize(m);
-      for (std::size_t i = 0; i < m; ++i) v[i] = Vec3(buf[3 * i], buf[3 * i + 1], buf[3 * i + 2]);
     } else {
       static_assert(std::is_trivially_copyable_v<T> && sizeof(T) <= sizeof(double));
       auto* raw = reinterpret_cast<std::byte*>(buf);

@@ -178,12 +178,19 @@ void read_state_group(hid_t cp, const h5::Reader& r, CheckpointState& s,
 }  // namespace layout
 
 void write_checkpoint(const std::filesystem::path& path, const ParticleSet& p,
-                      const ParticleMetadata& meta, const CheckpointState& state) {
+                      const ParticleMetadata& meta, const CheckpointState& state,
+                      const std::map<std::string, std::span<const double>>& borrowed) {
   const std::string name = path.string();
   // Names first: a bad one must not cost a half-written file.
   const layout::StateTables tables = layout::tabulate_state(state, name);
+  std::map<std::string, std::span<const double>> arrays(state.arrays.begin(), state.arrays.end());
+  for (const auto& [k, v] : borrowed) {
+    layout::check_state_name(k, name, "array");
+    if (!arrays.emplace(k, v).second)
+      throw Error(name + ": checkpoint array '" + k + "' given twice");
+  }
   std::vector<std::string> array_names;
-  for (const auto& [k, v] : state.arrays) array_names.push_back(k);
+  for (const auto& [k, v] : arrays) array_names.push_back(k);
 
   AtomicFile out(path);
   // Every field, uncompressed: a restart needs all of them, and speed matters more than size.
@@ -199,8 +206,8 @@ void write_checkpoint(const std::filesystem::path& path, const ParticleSet& p,
       return h5::write_dataset(loc, dname, type, 1, n, data, 0, name);
     };
     {
-      h5::Id arrays = layout::write_state_group(file.get(), tables, array_names, put, name);
-      for (const auto& [k, v] : state.arrays) put(arrays.get(), k, h5::Scalar::F64, v.size(), v.data());
+      h5::Id group = layout::write_state_group(file.get(), tables, array_names, put, name);
+      for (const auto& [k, v] : arrays) put(group.get(), k, h5::Scalar::F64, v.size(), v.data());
     }
     h5::close_file(file, name);
   }

@@ -27,6 +27,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <sstream>
 
 #include <mpi.h>
@@ -61,7 +62,7 @@ struct LoopState {
 };
 
 io::CheckpointState to_checkpoint(const SimState& st, const LoopState& ls, const Settings& s,
-                                  const Inflow* inflow, bool with_verlet = true) {
+                                  const Inflow* inflow) {
   io::CheckpointState c;
   c.reals["time"] = st.time;
   c.reals["dt"] = st.dt;
@@ -89,14 +90,6 @@ io::CheckpointState to_checkpoint(const SimState& st, const LoopState& ls, const
   }
   c.arrays["snapshot_times"] = times;
   c.arrays["snapshot_counts"] = counts;
-  // Verlet's t_{n-1} state, in the particles' storage order (absent: the next step is Euler).
-  if (with_verlet && !st.density_prev.empty()) {
-    c.arrays["verlet_density"] = st.density_prev;
-    std::vector<double> u(3 * st.velocity_prev.size());
-    for (std::size_t i = 0; i < st.velocity_prev.size(); ++i)
-      for (int k = 0; k < 3; ++k) u[3 * i + k] = st.velocity_prev[i][k];
-    c.arrays["verlet_velocity"] = std::move(u);
-  }
   return c;
 }
 
@@ -119,7 +112,15 @@ void write_checkpoint_now(const fs::path& path, const SimState& st, const LoopSt
   meta.step = st.step;
   meta.creator = "sph-solve " + std::string(version());
   if (!dist) {
-    io::write_checkpoint(path, st.particles, meta, to_checkpoint(st, ls, s, inflow));
+    // Verlet's t_{n-1} state, in the particles' storage order (absent: the next step is
+    // Euler), written from the state's own arrays (a copy would be 32 bytes a particle more
+    // at the run's peak).
+    std::map<std::string, std::span<const double>> verlet;
+    if (!st.density_prev.empty()) {
+      verlet["verlet_density"] = st.density_prev;
+      verlet["verlet_velocity"] = {st.velocity_prev.data()->data(), 3 * st.velocity_prev.size()};
+    }
+    io::write_checkpoint(path, st.particles, meta, to_checkpoint(st, ls, s, inflow), verlet);
     return;
   }
   // Across ranks: the owned rows of every rank, with their Verlet state, in one file.
@@ -137,7 +138,7 @@ void write_checkpoint_now(const fs::path& path, const SimState& st, const LoopSt
     }
   }
   io::write_checkpoint_collective(dist->comm(), path, owned, meta,
-                                  to_checkpoint(st, ls, s, inflow, false), arrays,
+                                  to_checkpoint(st, ls, s, inflow), arrays,
                                   verlet ? kVerletArrays : std::map<std::string, int>{});
 }
 

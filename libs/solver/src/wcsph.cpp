@@ -144,9 +144,9 @@ void Wcsph::prepare(SimState& st) {
     detail::sort_or_fail(grid_, ps, st.step);
     const std::size_t n = ps.size();
     if (st.density_prev.size() == n && st.velocity_prev.size() == n) {
-      // drho_ and u_new_ are free until advance() fills them: no extra buffer per particle.
+      // drho_ and force_ are free until advance() fills them: no extra buffer per particle.
       gather(st.density_prev, grid_.order(), drho_);
-      gather(st.velocity_prev, grid_.order(), u_new_);
+      gather(st.velocity_prev, grid_.order(), force_);
     } else {
       st.density_prev.clear();
       st.velocity_prev.clear();
@@ -271,6 +271,19 @@ double Wcsph::time_step(const SimState& st, StepInfo& info, double vmax) const {
 }
 
 StepInfo Wcsph::advance(SimState& st) {
+  try {
+    return advance_step(st);
+  } catch (const GuardFailure&) {
+    // Verlet forms u_{n+1} over u_{n-1} (below): after a failed guard the t_{n-1} state may
+    // be half overwritten, so the checkpoint of t_n goes without it (a restart from it begins
+    // with an Euler step, as at t = 0).
+    st.velocity_prev.clear();
+    st.density_prev.clear();
+    throw;
+  }
+}
+
+StepInfo Wcsph::advance_step(SimState& st) {
   ParticleSet& ps = st.particles;
   spatial::CellGrid& grid = active_grid();
   const PhysicsSettings& ph = settings_.physics;
@@ -282,11 +295,18 @@ StepInfo Wcsph::advance(SimState& st) {
   const auto buffer = [&](std::size_t i) { return (ps.flags[i] & flag::kBuffer) != 0; };
 
   force_.assign(n, Vec3::Zero());
-  visc_.assign(n, 0.0);
+  visc_max_.assign(detail::kThreadStride * spatial::detail::thread_count(settings_.threads), 0.0);
   drho_.assign(n, 0.0);
-  u_new_.resize(n);
-  wall_slot_.assign(detail::kWallSlots * n, detail::kNoSlot);
-  wall_d2_.assign(detail::kWallSlots * n, std::numeric_limits<float>::infinity());
+  // The wall slots of fluid particles only (most particles of a case are often walls): row r
+  // of fluid particle i is wall_row_[i].
+  wall_row_.resize(n);
+  std::uint32_t fluid_rows = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    wall_row_[i] = fluid_rows;
+    if (ps.kind[i] == Kind::Fluid) ++fluid_rows;
+  }
+  wall_slot_.assign(detail::kWallSlots * std::size_t{fluid_rows}, detail::kNoSlot);
+  wall_d2_.assign(detail::kWallSlots * std::size_t{fluid_rows}, std::numeric_limits<float>::infinity());
 
   sph::MomentumParams mp;
   mp.h = h;
@@ -312,30 +332,24 @@ StepInfo Wcsph::advance(SimState& st) {
   const bool euler = !verlet || st.density_prev.size() != n || st.velocity_prev.size() != n ||
                      st.step % settings_.time.verlet_euler_every == 0;
 
-  p_rho2_.resize(n);
-  vol_.resize(n);
-  {
-    const auto ni = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) num_threads(spatial::detail::thread_count(settings_.threads))
-    for (std::ptrdiff_t i = 0; i < ni; ++i) {
-      const double rho = ps.density[i];
-      p_rho2_[i] = ps.pressure[i] / (rho * rho);
-      vol_[i] = ps.mass[i] / rho;
-    }
-  }
-
+  // u_{n+1} goes where a spent array was, not into one of its own (24 bytes a particle): the
+  // symplectic order writes it over the forces (the body forces summed, the accelerations
+  // taken), Verlet over u_{n-1} (its position update still needs a_n; the commit swaps it
+  // with u_n, which becomes the next step's u_{n-1}).
+  if (verlet && st.velocity_prev.size() != n) st.velocity_prev.resize(n);
+  std::vector<Vec3>& u_new = verlet ? st.velocity_prev : force_;
   sph::with_kernel(ph.kernel, h, [&](const auto& kernel) {
     using K = std::decay_t<decltype(kernel)>;
     const double R = kernel.support();
     detail::MomentumFunctor<K> mom{
         kernel, mp, ps.kind.data(),
         ph.boundary == Boundary::Adami ? u_visc_.data() : ps.velocity.data(), ps.density.data(),
-        ps.pressure.data(), p_rho2_.data(),
-        ps.mass.data(), ph.kernel_correction ? kgc_.data() : nullptr, force_.data(), visc_.data(),
-        ps.normal.data(), wall_slot_.data(), wall_d2_.data()};
+        ps.pressure.data(),
+        ps.mass.data(), ph.kernel_correction ? kgc_.data() : nullptr, force_.data(), visc_max_.data(),
+        ps.normal.data(), wall_row_.data(), wall_slot_.data(), wall_d2_.data()};
     detail::ContinuityFunctor<K> con{
-        kernel, ps.kind.data(), verlet ? ps.velocity.data() : u_new_.data(), ps.density.data(),
-        ps.mass.data(), vol_.data(), ph.diffusion != Diffusion::None, 2.0 * ph.delta * h * st.c0,
+        kernel, ps.kind.data(), verlet ? ps.velocity.data() : u_new.data(), ps.density.data(),
+        ps.mass.data(), ph.diffusion != Diffusion::None, 2.0 * ph.delta * h * st.c0,
         sph::eta2_of(h), fourtakas ? rho_h_.data() : nullptr, drho_.data()};
     if (verlet) {
       detail::MomentumContinuityFunctor<K> both{mom, con};
@@ -346,9 +360,10 @@ StepInfo Wcsph::advance(SimState& st) {
 
     // Accelerations at t_n and the time step (ghosts' sums are partial: their owners count).
     double vmax = 0;
+    for (std::size_t t = 0; t < visc_max_.size(); t += detail::kThreadStride)
+      vmax = std::max(vmax, visc_max_[t]);
     for (std::size_t i = 0; i < n; ++i) {
       if (ghost(i)) continue;
-      vmax = std::max(vmax, visc_[i]);
       if (ps.kind[i] != Kind::Fluid) continue;
       info.max_speed = std::max(info.max_speed, ps.velocity[i].norm());
       if (buffer(i)) continue;  // prescribed: its one-sided support's force is not applied
@@ -363,17 +378,18 @@ StepInfo Wcsph::advance(SimState& st) {
     info.dt = time_step(st, info, vmax);
     const double dt = info.dt;
     detail::check_time_step(settings_, st, info, "max |a| = " + std::to_string(info.max_accel) + " m/s^2");
+    body_force_ = detail::step_body_forces(ps, force_, num_bodies_, dist_);
 
     // u_{n+1} for the fluid; boundary particles keep theirs (zero).
     guarded([&] {
       for (std::size_t i = 0; i < n; ++i) {
         if (ps.kind[i] != Kind::Fluid || ghost(i) || buffer(i)) {
-          u_new_[i] = ps.velocity[i];
+          u_new[i] = ps.velocity[i];
           continue;
         }
         const Vec3 a = force_[i] / ps.mass[i] + ph.gravity;
-        u_new_[i] = euler ? Vec3(ps.velocity[i] + dt * a) : Vec3(st.velocity_prev[i] + (2 * dt) * a);
-        if (!u_new_[i].allFinite()) {
+        u_new[i] = euler ? Vec3(ps.velocity[i] + dt * a) : Vec3(st.velocity_prev[i] + (2 * dt) * a);
+        if (!u_new[i].allFinite()) {
           std::ostringstream o;
           o << "step " << st.step << ", t = " << st.time << " s: fluid particle " << ps.id[i]
             << " at " << detail::position_text(ps.position[i])
@@ -384,12 +400,10 @@ StepInfo Wcsph::advance(SimState& st) {
     });
 
     if (!verlet) {
-      if (dist_) dist_->refresh(u_new_);
+      if (dist_) dist_->refresh(u_new);
       spatial::for_each_pair_parallel(grid, ps.position, R, con, settings_.threads, wet());
     }
   });
-
-  body_force_ = detail::step_body_forces(ps, force_, num_bodies_, dist_);
 
   // Check everything before writing anything.
   const double dt = info.dt;
@@ -400,7 +414,7 @@ StepInfo Wcsph::advance(SimState& st) {
     return euler ? ps.density[i] + dt * drho_[i] : st.density_prev[i] + (2 * dt) * drho_[i];
   };
   const auto displacement = [&](std::size_t i) -> Vec3 {
-    if (!verlet || buffer(i)) return dt * u_new_[i];
+    if (!verlet || buffer(i)) return dt * u_new[i];
     const Vec3 a = force_[i] / ps.mass[i] + ph.gravity;
     return dt * ps.velocity[i] + (0.5 * dt * dt) * a;
   };
@@ -420,8 +434,8 @@ StepInfo Wcsph::advance(SimState& st) {
       if (ps.kind[i] != Kind::Fluid || buffer(i)) continue;  // a buffer moves rigidly
       Vec3 x = ps.position[i] + displacement(i);
       if (ph.shifting && !shift_.empty()) x += shift_[i];
-      if (detail::settle_position(settings_, ps, wall_slot_.data() + detail::kWallSlots * i, i, x,
-                                  u_new_[i], st.step, st.time, fix_, info.constrained))
+      if (detail::settle_position(settings_, ps, wall_slot_.data() + detail::kWallSlots * std::size_t{wall_row_[i]}, i, x,
+                                  u_new[i], st.step, st.time, fix_, info.constrained))
         leaving_.push_back(i);
     }
   });
@@ -437,8 +451,8 @@ StepInfo Wcsph::advance(SimState& st) {
     const double rho = density_new(i);
     if (ps.kind[i] == Kind::Fluid) {
       const Vec3 dx = displacement(i);
-      if (verlet) st.velocity_prev[i] = ps.velocity[i];
-      ps.velocity[i] = u_new_[i];
+      if (verlet) std::swap(ps.velocity[i], st.velocity_prev[i]);  // u_{n+1}, and u_n kept
+      else ps.velocity[i] = u_new[i];
       ps.position[i] += dx;
       if (ph.shifting && !shift_.empty() && !buffer(i)) ps.position[i] += shift_[i];
     } else if (verlet) {
@@ -458,9 +472,9 @@ StepInfo Wcsph::advance(SimState& st) {
     // Particles past an open face (found by the checks above): deleted now and counted; the
     // rest keep their order.
     detail::delete_particles(ps, leaving_, keep_);
-    if (verlet) {  // drho_ and u_new_ are spent: their storage serves the gather
+    if (verlet) {  // drho_ and force_ are spent: their storage serves the gather
       gather(st.density_prev, keep_, drho_);
-      gather(st.velocity_prev, keep_, u_new_);
+      gather(st.velocity_prev, keep_, force_);
     }
   }
   detail::finish_step(st, info, leaving_.size(), left_mass, dt);

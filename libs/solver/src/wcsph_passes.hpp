@@ -4,13 +4,14 @@
 // particle at once): each writes data of a and b only. Pairs of two boundary particles are
 // skipped: fixed walls exchange nothing in the dynamic boundary. The terms are those of
 // sph/wcsph_terms.hpp, with the divisions shared: one 1/(r2 + eta2) and one 1/(rho_a + rho_b)
-// per pair, p/rho^2 and m/rho per particle.
+// per pair; p/rho^2 and m/rho of b per fluid pair (no arrays of them: memory).
 #include "sphworks/spatial/pair_loop.hpp"
 #include "sphworks/sph/wcsph_terms.hpp"
 
 #include "step_guards.hpp"
 
 #include <Eigen/Core>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -19,6 +20,9 @@
 namespace sphworks::solver::detail {
 
 using spatial::detail::PairHits;
+
+/// Doubles between two threads' slots of a per-thread reduction (one 64-byte cache line).
+inline constexpr std::size_t kThreadStride = 8;
 
 /// The batched pair loop's first half (spatial::detail::SymmetricBatch): per pair the kernel
 /// gradient factor F = dW(r)/r (grad_a W_ab = F r_ab; 0 at r = 0) and 1/(r^2 + eta2), in one
@@ -42,8 +46,9 @@ struct GradientFactors {
 };
 
 /// Momentum: pressure bracket, laminar viscosity, artificial viscosity; force F_ab on a and
-/// -F_ab on b (conservative), and per particle the largest h |u_ab.r_ab|/(r^2+eta^2) (the
-/// viscous part of U in eq. 25). With kernel correction (L non-null) the pressure term uses the
+/// -F_ab on b (conservative), and per thread the largest h |u_ab.r_ab|/(r^2+eta^2) over its
+/// pairs (the viscous part of U in eq. 25: only the maximum over all pairs is used, so no
+/// array per particle). With kernel correction (L non-null) the pressure term uses the
 /// symmetrised corrected gradient 0.5 (L_a + L_b) grad_a W_ab, still antisymmetric in (a, b).
 template <class Kernel>
 struct MomentumFunctor {
@@ -53,20 +58,21 @@ struct MomentumFunctor {
   const Vec3* u;
   const double* rho;
   const double* p;
-  const double* p_rho2;      // p / rho^2 per particle (the pressure bracket's halves)
   const double* m;
   const Eigen::Matrix3d* L;  // null: no correction
   Vec3* force;
-  double* visc;
+  double* visc_max;  // kThreadStride doubles per OpenMP thread (no false sharing)
   // Per fluid particle, up to kWallSlots nearest wall-layer particles with distinct normals
   // (one per face near it: a floor, a side wall, a corner's three), index and squared distance,
   // for the wall constraint of advance(); written on the fluid side of fluid-wall pairs only.
+  // Fluid particle f's slots are row row[f] (rows for fluid particles only).
   const Vec3* normal;
+  const std::uint32_t* row;
   std::uint32_t* slot;
   float* slot_d2;
 
   void remember_wall(std::size_t f, std::size_t w, double r2) const {
-    detail::remember_wall(slot, slot_d2, normal, f, w, r2);
+    detail::remember_wall(slot, slot_d2, normal, row[f], w, r2);
   }
 
   /// The wall slots of a fluid-wall pair (any pair with a fluid particle may be passed).
@@ -91,8 +97,11 @@ struct MomentumFunctor {
   void batch_terms(std::size_t a, const PairHits& h, const GradientFactors& g) const {
     const bool fa = kind[a] == Kind::Fluid;
     const Vec3 ua = u[a];
+    // p / rho^2, the pressure bracket's halves: b's computed per pair, as cheap as an array of
+    // them (8 bytes a particle) in this loop, and the same value bit for bit.
+    const double p_rho2_a = p[a] / (rho[a] * rho[a]);
     Vec3 force_a = Vec3::Zero();
-    double visc_a = visc[a];
+    double visc_a = 0;
     for (int i = 0; i < h.n; ++i) {
       const std::size_t b = h.b[i];
       if (!fa && kind[b] != Kind::Fluid) continue;
@@ -105,7 +114,7 @@ struct MomentumFunctor {
       const bool mixed = kind[a] != kind[b];
       const double pres = mixed ? sph::pressure_pair(std::max(p[a], 0.0), rho[a],
                                                      std::max(p[b], 0.0), rho[b])
-                                : p_rho2[a] + p_rho2[b];
+                                : p_rho2_a + p[b] / (rho[b] * rho[b]);
       double visc_term = 0;
       if (mp.nu != 0 || mp.alpha_av != 0) {
         const double urx = ur * inv / (rho[a] + rho[b]);
@@ -124,10 +133,10 @@ struct MomentumFunctor {
       force[b] -= F;
       const double mu = mp.h * std::abs(ur) * inv;
       visc_a = std::max(visc_a, mu);
-      visc[b] = std::max(visc[b], mu);
     }
     force[a] += force_a;
-    visc[a] = visc_a;
+    double& vm = visc_max[kThreadStride * static_cast<std::size_t>(omp_get_thread_num())];
+    vm = std::max(vm, visc_a);
   }
 };
 
@@ -140,7 +149,6 @@ struct ContinuityFunctor {
   const Vec3* u;
   const double* rho;
   const double* m;
-  const double* vol;  // m / rho per particle
   bool diffusion;
   double diff_coef;  // 2 delta h c0
   double eta2;
@@ -158,7 +166,9 @@ struct ContinuityFunctor {
   void batch_terms(std::size_t a, const PairHits& h, const GradientFactors& g) const {
     const bool fa = kind[a] == Kind::Fluid;
     const Vec3 ua = u[a];
-    const double ma = m[a], rho_a = rho[a], vol_a = vol[a], rhoh_a = rho_h ? rho_h[a] : 0.0;
+    // The volumes m / rho of delta-SPH computed here (b's per fluid pair) rather than read
+    // from an array of them (8 bytes a particle); the same value bit for bit.
+    const double ma = m[a], rho_a = rho[a], vol_a = ma / rho_a, rhoh_a = rho_h ? rho_h[a] : 0.0;
     double da = 0;
     for (int i = 0; i < h.n; ++i) {
       const std::size_t b = h.b[i];
@@ -173,7 +183,7 @@ struct ContinuityFunctor {
         double psi = rho_a - rho[b];
         if (rho_h) psi -= rhoh_a - rho_h[b];
         const double f = diff_coef * psi * r_ab.dot(gw) * g.inv[i];
-        da += vol[b] * f;
+        da += (m[b] / rho[b]) * f;
         db -= vol_a * f;
       }
       drho[b] += db;

@@ -74,6 +74,34 @@ TEST(ParticleSet, PermuteReordersAndSubsets) {
   EXPECT_THROW(p.permute(bad), sphworks::Error);
 }
 
+// The solver appends its walls to its fluid once; the fields must not keep the doubling slack
+// of vector::insert for the rest of the run (it was a quarter of the memory of a run).
+TEST(ParticleSet, AppendTakesExactlyTheRoomItNeeds) {
+  ParticleSet a = make(100, 0);
+  const ParticleSet b = make(40, 1000);
+  a.append(b);
+  ASSERT_EQ(a.size(), 140u);
+  a.for_each_field([](const sphworks::FieldInfo& f, const auto& v) {
+    EXPECT_LT(v.capacity(), 150u) << f.name;  // insert alone grows to 200
+  });
+}
+
+// A Vec3 field is gathered a component at a time (one double of scratch per particle): every
+// component lands, also for a subset in reverse order.
+TEST(ParticleSet, PermuteMovesEveryComponentOfAVectorField) {
+  ParticleSet p = make(5, 0);
+  for (std::size_t i = 0; i < 5; ++i) p.velocity[i] = Vec3(10.0 + i, 20.0 + i, 30.0 + i);
+  const std::size_t perm[] = {4, 2, 0};
+  p.permute(perm);
+  ASSERT_EQ(p.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double o = static_cast<double>(perm[i]);
+    EXPECT_EQ(p.position[i], Vec3(o, 2.0 * o, -1.0 * o)) << i;
+    EXPECT_EQ(p.velocity[i], Vec3(10.0 + o, 20.0 + o, 30.0 + o)) << i;
+  }
+  p.check_consistent();
+}
+
 TEST(ParticleSet, InconsistentLengthsAreCaught) {
   ParticleSet p = make(2, 0);
   p.mass.pop_back();

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <span>
 
 namespace sphworks::io {
 namespace {
@@ -158,6 +159,30 @@ TEST(Checkpoint, RoundTripIsBitExact) {
     ASSERT_TRUE(c.state.arrays.count(k)) << k;
     expect_same_bits(c.state.arrays.at(k), v);
   }
+}
+
+// Arrays the solver lends (its Verlet state) are written from its memory, read back like the
+// others; a name given twice or a bad one is refused before anything is written.
+TEST(Checkpoint, BorrowedArraysRoundTripAndTheirNamesAreChecked) {
+  const auto dir = test::scratch_dir();
+  const auto f = dir / "chk.h5";
+  const ParticleSet p = make_set(20);
+  CheckpointState s = make_state();
+  const std::vector<double> lent{1.0, -2.5, 1e-300, 3.0};
+  write_checkpoint(f, p, make_meta(), s, {{"lent", std::span<const double>(lent)}});
+  const CheckpointFile c = read_checkpoint(f);
+  ASSERT_EQ(c.state.arrays.size(), s.arrays.size() + 1);
+  expect_same_bits(c.state.arrays.at("lent"), lent);
+  for (const auto& [k, v] : s.arrays) expect_same_bits(c.state.arrays.at(k), v);
+
+  ASSERT_FALSE(s.arrays.empty());
+  const std::string taken = s.arrays.begin()->first;
+  const auto g = dir / "other.h5";
+  EXPECT_THROW(write_checkpoint(g, p, make_meta(), s, {{taken, std::span<const double>(lent)}}),
+               sphworks::Error);
+  EXPECT_THROW(write_checkpoint(g, p, make_meta(), s, {{"a/b", std::span<const double>(lent)}}),
+               sphworks::Error);
+  EXPECT_FALSE(std::filesystem::exists(g));
 }
 
 TEST(Checkpoint, EmptyStateAndEmptySet) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -33,9 +34,12 @@ struct CheckpointFile {
   CheckpointState state;
 };
 
-/// Writes every field of `p` (owned particles) and `state` to `path`, atomically.
+/// Writes every field of `p` (owned particles) and `state` to `path`, atomically. `borrowed`:
+/// more arrays of the state, written from the caller's memory without a copy (the solver's
+/// per-particle arrays would otherwise double at the peak); they read back into state.arrays.
 void write_checkpoint(const std::filesystem::path& path, const ParticleSet& p,
-                      const ParticleMetadata& meta, const CheckpointState& state);
+                      const ParticleMetadata& meta, const CheckpointState& state,
+                      const std::map<std::string, std::span<const double>>& borrowed = {});
 
 /// Reads a checkpoint. Refuses (InputError, one line naming the file) a plain particle file
 /// without the /checkpoint group, a checkpoint that lacks a particle field, a newer major

@@ -68,6 +68,7 @@ class Wcsph final : public Scheme {
   double support() const;
 
  private:
+  StepInfo advance_step(SimState& state);
   void equation_of_state(SimState& state);
   double time_step(const SimState& state, StepInfo& info, double max_visc) const;
   spatial::CellGrid& active_grid() { return dist_ ? dist_->grid() : grid_; }
@@ -89,11 +90,12 @@ class Wcsph final : public Scheme {
   int num_bodies_ = 0;
   double laminar_factor_ = 0;  // K as applied (calibrated or not)
   std::vector<Vec3> body_force_;
-  std::vector<Vec3> force_, u_new_, shift_, u_visc_;
-  std::vector<double> drho_, visc_, rho_h_, scratch_, scratch2_, div_, p_rho2_, vol_;
+  std::vector<Vec3> force_, shift_, u_visc_;
+  std::vector<double> drho_, visc_max_, rho_h_, scratch_, scratch2_, div_;
   std::vector<std::uint8_t> surface_;
   std::vector<std::size_t> keep_, leaving_;
-  std::vector<std::uint32_t> wall_slot_;  // kWallSlots per particle (wcsph_passes.hpp)
+  std::vector<std::uint32_t> wall_row_;   // fluid particle -> its row of wall slots
+  std::vector<std::uint32_t> wall_slot_;  // kWallSlots per fluid particle (wcsph_passes.hpp)
   std::vector<float> wall_d2_;
   std::vector<std::pair<std::size_t, Vec3>> fix_;
   std::vector<Eigen::Matrix3d> kgc_;
