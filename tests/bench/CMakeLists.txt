@@ -29,6 +29,10 @@ add_test(NAME bench_solve_seed
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_solve_spheric.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} seed)
 set_tests_properties(bench_solve_seed PROPERTIES LABELS bench TIMEOUT 7200)
+add_test(NAME bench_solve_memory
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_solve_memory.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} dualsphysics)
+set_tests_properties(bench_solve_memory PROPERTIES LABELS bench TIMEOUT 1800)
 
 # The spillway's `paper` variant (dr = 0.2 m) set up by sph-run, a short solve, the projected
 # time of 16 s of flow (issue 9, bench item).

@@ -88,15 +88,18 @@ void ParticleSet::append(const ParticleSet& other) {
   owned_ = size();
 }
 
-void ParticleSet::permute(std::span<const std::size_t> perm) {
+void ParticleSet::permute(std::span<const std::size_t> perm, std::span<double> scratch) {
   const std::size_t n = size(), m = perm.size();
   for (std::size_t p : perm)
     if (p >= n) throw Error("ParticleSet::permute: index out of range");
   // The solver permutes every step: gather each field through one reused buffer of one double
   // per particle. A Vec3 field goes a component at a time: all x are gathered before any x is
   // overwritten, and the other components are still in place (8 bytes a particle, not 24).
-  permute_buffer_.resize(m);
-  double* buf = permute_buffer_.data();
+  double* buf = scratch.data();
+  if (scratch.size() < m) {
+    permute_buffer_.resize(m);
+    buf = permute_buffer_.data();
+  }
   for_each_field([&](const FieldInfo&, auto& v) {
     using T = typename std::decay_t<decltype(v)>::value_type;
     if constexpr (std::is_same_v<T, Vec3>) {

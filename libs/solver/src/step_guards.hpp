@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <utility>
 #include <sstream>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -193,8 +194,9 @@ inline void check_time_step(const Settings& s, const SimState& st, const StepInf
 
 /// Sorts the particles into the grid's canonical order; a particle outside the grid's box is
 /// an internal error (the schemes delete at open faces and refuse every other exit).
-inline void sort_or_fail(spatial::CellGrid& grid, ParticleSet& ps, std::int64_t step) {
-  const auto sorted = spatial::sort_particles(grid, ps, false);
+inline void sort_or_fail(spatial::CellGrid& grid, ParticleSet& ps, std::int64_t step,
+                         std::span<double> scratch = {}) {
+  const auto sorted = spatial::sort_particles(grid, ps, false, scratch);
   if (!sorted.outside_ids.empty())
     throw GuardFailure("step " + std::to_string(step) + ": particle " +
                            std::to_string(sorted.outside_ids.front()) +
@@ -219,7 +221,7 @@ inline void finish_step(SimState& st, StepInfo& info, std::size_t deleted, doubl
 /// Deletes the particles at the (ascending) indices `leaving`; the rest keep their order.
 /// keep is work storage and holds the kept indices on return (for side arrays).
 inline void delete_particles(ParticleSet& ps, const std::vector<std::size_t>& leaving,
-                             std::vector<std::size_t>& keep) {
+                             std::vector<std::size_t>& keep, std::span<double> scratch = {}) {
   keep.clear();
   std::size_t next = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -229,7 +231,7 @@ inline void delete_particles(ParticleSet& ps, const std::vector<std::size_t>& le
     }
     keep.push_back(i);
   }
-  ps.permute(keep);
+  ps.permute(keep, scratch);
 }
 
 }  // namespace sphworks::solver::detail

@@ -89,8 +89,12 @@ void Wcsph::initialise(SimState& st, Log& log) {
 
   // Wet boundary particles (a fluid particle within the kernel support) start hydrostatic
   // like the fluid; dry ones at rho0 (zero pressure), so that a dry floor does not push.
-  if (dist_) dist_->exchange(st);
-  else spatial::sort_particles(grid_, ps, true);
+  if (dist_) {
+    dist_->exchange(st);
+  } else {
+    drho_.resize(ps.size());  // the permute's scratch (ParticleSet::permute)
+    spatial::sort_particles(grid_, ps, true, drho_);
+  }
   std::vector<std::uint8_t> wet(ps.size(), 0);
   spatial::for_each_neighbour(
       active_grid(), ps.position, support(),
@@ -141,7 +145,9 @@ void Wcsph::prepare(SimState& st) {
     // are dropped on every rank).
     dist_->exchange(st);
   } else {
-    detail::sort_or_fail(grid_, ps, st.step);
+    // drho_ is free until advance() fills it: the sort's scratch (no buffer of its own).
+    drho_.resize(ps.size());
+    detail::sort_or_fail(grid_, ps, st.step, drho_);
     const std::size_t n = ps.size();
     if (st.density_prev.size() == n && st.velocity_prev.size() == n) {
       // drho_ and force_ are free until advance() fills them: no extra buffer per particle.
@@ -471,7 +477,7 @@ StepInfo Wcsph::advance_step(SimState& st) {
   if (!leaving_.empty()) {
     // Particles past an open face (found by the checks above): deleted now and counted; the
     // rest keep their order.
-    detail::delete_particles(ps, leaving_, keep_);
+    detail::delete_particles(ps, leaving_, keep_, drho_);  // drho_ is spent: the scratch
     if (verlet) {  // drho_ and force_ are spent: their storage serves the gather
       gather(st.density_prev, keep_, drho_);
       gather(st.velocity_prev, keep_, force_);

@@ -260,13 +260,14 @@ std::size_t wrap_periodic(const CellGrid& grid, std::span<Vec3> pos) {
   return changed;
 }
 
-SortResult sort_particles(CellGrid& grid, ParticleSet& ps, bool remove_outside) {
+SortResult sort_particles(CellGrid& grid, ParticleSet& ps, bool remove_outside,
+                          std::span<double> scratch) {
   SortResult r;
   r.wrapped = wrap_periodic(grid, ps.position);
   grid.build(ps.position, ps.id);
   for (std::size_t i : grid.outside()) r.outside_ids.push_back(ps.id[i]);
   if (r.outside_ids.empty() || remove_outside) {
-    ps.permute(grid.order());
+    ps.permute(grid.order(), scratch);
     r.permuted = true;
   }
   return r;

@@ -70,8 +70,10 @@ class ParticleSet {
   /// Appends every particle of `other` (all fields). Ghost bookkeeping: the result is all owned.
   void append(const ParticleSet& other);
   /// Reorders all fields: new index i holds old particle perm[i]. perm may be shorter (a subset).
-  /// Allocates nothing once the set's size is stable (a reused gather buffer).
-  void permute(std::span<const std::size_t> perm);
+  /// Allocates nothing once the set's size is stable (a reused gather buffer of one double per
+  /// particle), nothing at all when `scratch` holds at least perm.size() doubles (a caller's
+  /// spare array: the solver lends one, 8 bytes a particle).
+  void permute(std::span<const std::size_t> perm, std::span<double> scratch = {});
   /// Throws Error if some field's length differs from id's (a programming error guard).
   void check_consistent() const;
 

@@ -179,7 +179,9 @@ struct SortResult {
 /// outside the box on a non-periodic axis are listed in outside_ids; with remove_outside (the
 /// `open` face policy) they are deleted by the permute, otherwise (a `stop` policy, which wants
 /// the last good state) the set is left unpermuted and the caller stops. Ghost bookkeeping: the
-/// permuted set is all owned (ParticleSet::permute).
-SortResult sort_particles(CellGrid& grid, ParticleSet& ps, bool remove_outside);
+/// permuted set is all owned (ParticleSet::permute). `scratch`: the permute's work buffer, when
+/// the caller has a spare array of at least ps.size() doubles (ParticleSet::permute).
+SortResult sort_particles(CellGrid& grid, ParticleSet& ps, bool remove_outside,
+                          std::span<double> scratch = {});
 
 }  // namespace sphworks::spatial
