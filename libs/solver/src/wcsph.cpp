@@ -327,9 +327,13 @@ StepInfo Wcsph::advance_step(SimState& st) {
     const Vec3 gh = hydrostatic_gravity(settings_);
     const Vec3 up = up_direction(gh);
     const double g = gh.norm();
+    // Fluid particles only: delta-SPH acts on fluid-fluid pairs (a wall's entry is never read).
     rho_h_.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-      rho_h_[i] = sph::hydrostatic_density(eos, g, st.hydrostatic_level - up.dot(ps.position[i]));
+    const auto ni = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) num_threads(spatial::detail::thread_count(settings_.threads))
+    for (std::ptrdiff_t i = 0; i < ni; ++i)
+      if (ps.kind[i] == Kind::Fluid)
+        rho_h_[i] = sph::hydrostatic_density(eos, g, st.hydrostatic_level - up.dot(ps.position[i]));
   }
 
   // Verlet: one pass with the velocities at t_n; an Euler step every N steps and whenever the

@@ -89,54 +89,66 @@ struct MomentumFunctor {
     batch_terms(a, h, g);
   }
 
+  /// Particle a's side of a batch: its state, and its sums kept in registers until the end (a
+  /// store per pair would chain every pair to the previous one through memory).
+  struct Own {
+    bool fluid;
+    Vec3 u;
+    double p_rho2;  // p / rho^2: b's is computed per pair, as cheap as an array of them here
+    Vec3 force = Vec3::Zero();
+    double visc = 0;
+  };
+  Own own(std::size_t a) const { return {kind[a] == Kind::Fluid, u[a], p[a] / (rho[a] * rho[a])}; }
+
+  /// The force of one pair with a fluid particle and r > 0 (F_ab on a, -F_ab on b).
+  /// Fluid-boundary pairs: a fluid particle in tension is not pulled into the wall (its
+  /// pressure counts from 0 there; the wall's is >= 0 already); still antisymmetric in a, b.
+  [[gnu::always_inline]] void pair(std::size_t a, Own& o, std::size_t b, const Vec3& r_ab,
+                                   const Vec3& gw, double inv) const {
+    const double ur = (o.u - u[b]).dot(r_ab);
+    const bool mixed = kind[a] != kind[b];
+    const double pres = mixed ? sph::pressure_pair(std::max(p[a], 0.0), rho[a],
+                                                   std::max(p[b], 0.0), rho[b])
+                              : o.p_rho2 + p[b] / (rho[b] * rho[b]);
+    double visc_term = 0;
+    if (mp.nu != 0 || mp.alpha_av != 0) {
+      const double urx = ur * inv / (rho[a] + rho[b]);
+      if (mp.nu != 0) visc_term -= (mp.visc_factor * mp.nu) * urx;
+      if (mp.alpha_av != 0 && ur < 0) visc_term -= (2 * mp.alpha_av * mp.c0 * mp.h) * urx;
+    }
+    const double mm = m[a] * m[b];
+    Vec3 F;
+    if (L) {
+      const Vec3 gc = 0.5 * ((L[a] + L[b]) * gw);
+      F = -(mm * pres) * gc - (mm * visc_term) * gw;
+    } else {
+      F = -(mm * (pres + visc_term)) * gw;
+    }
+    o.force += F;
+    force[b] -= F;
+    const double mu = mp.h * std::abs(ur) * inv;
+    o.visc = std::max(o.visc, mu);
+  }
+
+  void finish(std::size_t a, const Own& o) const {
+    force[a] += o.force;
+    double& vm = visc_max[kThreadStride * static_cast<std::size_t>(omp_get_thread_num())];
+    vm = std::max(vm, o.visc);
+  }
+
   /// The forces of the batch's pairs that have a fluid particle, pair by pair in the loop's
-  /// order, with a's force and viscous rate kept in registers until the end (a store per pair
-  /// would chain every pair to the previous one through memory). Fluid-boundary pairs: a fluid
-  /// particle in tension is not pulled into the wall (its pressure counts from 0 there; the
-  /// wall's is >= 0 already); still antisymmetric in a, b.
+  /// order, and the wall slots.
   void batch_terms(std::size_t a, const PairHits& h, const GradientFactors& g) const {
-    const bool fa = kind[a] == Kind::Fluid;
-    const Vec3 ua = u[a];
-    // p / rho^2, the pressure bracket's halves: b's computed per pair, as cheap as an array of
-    // them (8 bytes a particle) in this loop, and the same value bit for bit.
-    const double p_rho2_a = p[a] / (rho[a] * rho[a]);
-    Vec3 force_a = Vec3::Zero();
-    double visc_a = 0;
+    Own o = own(a);
     for (int i = 0; i < h.n; ++i) {
       const std::size_t b = h.b[i];
-      if (!fa && kind[b] != Kind::Fluid) continue;
+      if (!o.fluid && kind[b] != Kind::Fluid) continue;
       walls(a, b, h.r2[i]);
       if (!(h.r2[i] > 0)) continue;
       const Vec3 r_ab(h.d0[i], h.d1[i], h.d2[i]);
-      const Vec3 gw = g.F[i] * r_ab;
-      const double inv = g.inv[i];
-      const double ur = (ua - u[b]).dot(r_ab);
-      const bool mixed = kind[a] != kind[b];
-      const double pres = mixed ? sph::pressure_pair(std::max(p[a], 0.0), rho[a],
-                                                     std::max(p[b], 0.0), rho[b])
-                                : p_rho2_a + p[b] / (rho[b] * rho[b]);
-      double visc_term = 0;
-      if (mp.nu != 0 || mp.alpha_av != 0) {
-        const double urx = ur * inv / (rho[a] + rho[b]);
-        if (mp.nu != 0) visc_term -= (mp.visc_factor * mp.nu) * urx;
-        if (mp.alpha_av != 0 && ur < 0) visc_term -= (2 * mp.alpha_av * mp.c0 * mp.h) * urx;
-      }
-      const double mm = m[a] * m[b];
-      Vec3 F;
-      if (L) {
-        const Vec3 gc = 0.5 * ((L[a] + L[b]) * gw);
-        F = -(mm * pres) * gc - (mm * visc_term) * gw;
-      } else {
-        F = -(mm * (pres + visc_term)) * gw;
-      }
-      force_a += F;
-      force[b] -= F;
-      const double mu = mp.h * std::abs(ur) * inv;
-      visc_a = std::max(visc_a, mu);
+      pair(a, o, b, r_ab, g.F[i] * r_ab, g.inv[i]);
     }
-    force[a] += force_a;
-    double& vm = visc_max[kThreadStride * static_cast<std::size_t>(omp_get_thread_num())];
-    vm = std::max(vm, visc_a);
+    finish(a, o);
   }
 };
 
@@ -161,34 +173,46 @@ struct ContinuityFunctor {
     batch_terms(a, h, g);
   }
 
-  /// The density rates of the batch's pairs that have a fluid particle, in the loop's order,
-  /// with a's rate kept in a register; delta-SPH on fluid-fluid pairs.
+  /// Particle a's side of a batch: its state, and its rate kept in a register until the end.
+  struct Own {
+    bool fluid;
+    Vec3 u;
+    double m, rho, vol, rho_h;  // vol = m / rho (b's computed per fluid pair, not stored)
+    double drho = 0;
+  };
+  Own own(std::size_t a) const {
+    return {kind[a] == Kind::Fluid, u[a], m[a], rho[a], m[a] / rho[a], rho_h ? rho_h[a] : 0.0};
+  }
+
+  /// The density rates of one pair with a fluid particle and r > 0; delta-SPH on fluid-fluid
+  /// pairs.
+  [[gnu::always_inline]] void pair(Own& o, std::size_t b, const Vec3& r_ab, const Vec3& gw,
+                                   double inv) const {
+    const double s = (o.u - u[b]).dot(gw);
+    double db = o.m * s;
+    o.drho += m[b] * s;
+    if (diffusion && o.fluid && kind[b] == Kind::Fluid) {
+      double psi = o.rho - rho[b];
+      if (rho_h) psi -= o.rho_h - rho_h[b];
+      const double f = diff_coef * psi * r_ab.dot(gw) * inv;
+      o.drho += (m[b] / rho[b]) * f;
+      db -= o.vol * f;
+    }
+    drho[b] += db;
+  }
+
+  void finish(std::size_t a, const Own& o) const { drho[a] += o.drho; }
+
+  /// The density rates of the batch's pairs that have a fluid particle, in the loop's order.
   void batch_terms(std::size_t a, const PairHits& h, const GradientFactors& g) const {
-    const bool fa = kind[a] == Kind::Fluid;
-    const Vec3 ua = u[a];
-    // The volumes m / rho of delta-SPH computed here (b's per fluid pair) rather than read
-    // from an array of them (8 bytes a particle); the same value bit for bit.
-    const double ma = m[a], rho_a = rho[a], vol_a = ma / rho_a, rhoh_a = rho_h ? rho_h[a] : 0.0;
-    double da = 0;
+    Own o = own(a);
     for (int i = 0; i < h.n; ++i) {
       const std::size_t b = h.b[i];
-      const bool fb = kind[b] == Kind::Fluid;
-      if (!(fa || fb) || !(h.r2[i] > 0)) continue;
+      if (!(o.fluid || kind[b] == Kind::Fluid) || !(h.r2[i] > 0)) continue;
       const Vec3 r_ab(h.d0[i], h.d1[i], h.d2[i]);
-      const Vec3 gw = g.F[i] * r_ab;
-      const double s = (ua - u[b]).dot(gw);
-      double db = ma * s;
-      da += m[b] * s;
-      if (diffusion && fa && fb) {
-        double psi = rho_a - rho[b];
-        if (rho_h) psi -= rhoh_a - rho_h[b];
-        const double f = diff_coef * psi * r_ab.dot(gw) * g.inv[i];
-        da += (m[b] / rho[b]) * f;
-        db -= vol_a * f;
-      }
-      drho[b] += db;
+      pair(o, b, r_ab, g.F[i] * r_ab, g.inv[i]);
     }
-    drho[a] += da;
+    finish(a, o);
   }
 };
 
@@ -201,11 +225,24 @@ struct MomentumContinuityFunctor {
   ContinuityFunctor<Kernel> con;
 
   /// All the pairs of particle a at once (spatial::detail::SymmetricBatch): the factors once,
-  /// then the momentum and the continuity sums.
+  /// then one loop over the pairs for both sums (each pair's b, r and grad W loaded once; each
+  /// sum in the order of its own pass, so the same bits as the two loops).
   void symmetric_batch(std::size_t a, const PairHits& h) const {
     const GradientFactors g(mom.kernel, h, con.eta2);
-    mom.batch_terms(a, h, g);
-    con.batch_terms(a, h, g);
+    auto om = mom.own(a);
+    auto oc = con.own(a);
+    for (int i = 0; i < h.n; ++i) {
+      const std::size_t b = h.b[i];
+      if (!om.fluid && mom.kind[b] != Kind::Fluid) continue;
+      mom.walls(a, b, h.r2[i]);
+      if (!(h.r2[i] > 0)) continue;
+      const Vec3 r_ab(h.d0[i], h.d1[i], h.d2[i]);
+      const Vec3 gw = g.F[i] * r_ab;
+      mom.pair(a, om, b, r_ab, gw, g.inv[i]);
+      con.pair(oc, b, r_ab, gw, g.inv[i]);
+    }
+    mom.finish(a, om);
+    con.finish(a, oc);
   }
 };
 
