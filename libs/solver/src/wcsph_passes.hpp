@@ -94,11 +94,17 @@ struct MomentumFunctor {
   struct Own {
     bool fluid;
     Vec3 u;
-    double p_rho2;  // p / rho^2: b's is computed per pair, as cheap as an array of them here
+    double rho, m;
+    // p / rho^2, and with p clamped at 0 (fluid-boundary pairs): b's are computed per pair, as
+    // cheap as arrays of them here.
+    double p_rho2, p0_rho2;
     Vec3 force = Vec3::Zero();
     double visc = 0;
   };
-  Own own(std::size_t a) const { return {kind[a] == Kind::Fluid, u[a], p[a] / (rho[a] * rho[a])}; }
+  Own own(std::size_t a) const {
+    const double r2 = rho[a] * rho[a];
+    return {kind[a] == Kind::Fluid, u[a], rho[a], m[a], p[a] / r2, std::max(p[a], 0.0) / r2};
+  }
 
   /// The force of one pair with a fluid particle and r > 0 (F_ab on a, -F_ab on b).
   /// Fluid-boundary pairs: a fluid particle in tension is not pulled into the wall (its
@@ -107,16 +113,16 @@ struct MomentumFunctor {
                                    const Vec3& gw, double inv) const {
     const double ur = (o.u - u[b]).dot(r_ab);
     const bool mixed = kind[a] != kind[b];
-    const double pres = mixed ? sph::pressure_pair(std::max(p[a], 0.0), rho[a],
-                                                   std::max(p[b], 0.0), rho[b])
+    // sph::pressure_pair's two halves, a's taken from o.
+    const double pres = mixed ? o.p0_rho2 + std::max(p[b], 0.0) / (rho[b] * rho[b])
                               : o.p_rho2 + p[b] / (rho[b] * rho[b]);
     double visc_term = 0;
     if (mp.nu != 0 || mp.alpha_av != 0) {
-      const double urx = ur * inv / (rho[a] + rho[b]);
+      const double urx = ur * inv / (o.rho + rho[b]);
       if (mp.nu != 0) visc_term -= (mp.visc_factor * mp.nu) * urx;
       if (mp.alpha_av != 0 && ur < 0) visc_term -= (2 * mp.alpha_av * mp.c0 * mp.h) * urx;
     }
-    const double mm = m[a] * m[b];
+    const double mm = o.m * m[b];
     Vec3 F;
     if (L) {
       const Vec3 gc = 0.5 * ((L[a] + L[b]) * gw);
