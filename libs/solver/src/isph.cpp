@@ -298,6 +298,7 @@ void Isph::solve_pressure(const K& kernel, const SimState& st, StepInfo& info,
          "source)";
     throw GuardFailure(o.str(), st.step, 0);
   }
+  if (settings_.isph.clamp_negative) clamp_negative_pressure(ps, pp, blocks);
   if (!dist_) {
     sph::scatter_pressure(sys_, pp, x_, p_new_);
     return;
@@ -317,6 +318,41 @@ void Isph::solve_pressure(const K& kernel, const SimState& st, StepInfo& info,
     if (blocks.mine(r)) return x_[static_cast<std::size_t>(r - blocks.first())];
     const auto it = std::lower_bound(remote.begin(), remote.end(), r);
     return remote_x[static_cast<std::size_t>(it - remote.begin())];
+  });
+}
+
+void Isph::clamp_negative_pressure(const ParticleSet& ps, const sph::PpeParams& pp,
+                                   const detail::RowBlocks& blocks) {
+  // The fluid's rows only: a wall particle above the water line carries the linear extension
+  // of the hydrostatic pressure (negative there), which the contact line needs to stay still.
+  const std::size_t rows = sys_.particle_of.size();
+  for (std::size_t r = 0; r < rows; ++r)
+    if (ps.kind[sys_.particle_of[r]] == Kind::Fluid) x_[r] = std::max(x_[r], 0.0);
+  if (!pp.extrapolated_walls) return;
+  // Then each wet wall row again, from the clamped fluid (sph::extrapolate_wall_rows). Without
+  // it the walls kept the unclamped solution's tension: the paper-spacing dam break had -28 kPa
+  // on wall particles beside fluid at 0, which sucked a lone particle through the -y wall at
+  // t = 0.5 s (docs/isph.md "Negative pressure").
+  const sph::CsrMatrix& A = sys_.A;
+  std::vector<std::int64_t> remote;
+  std::vector<double> remote_x;
+  if (dist_) {
+    for (std::size_t r = 0; r < rows; ++r) {
+      const std::size_t a = sys_.particle_of[r];
+      if (ps.kind[a] != Kind::Wall || sys_.role[a] != sph::PpeRole::Unknown) continue;
+      for (auto k = A.row_ptr[r]; k < A.row_ptr[r + 1]; ++k)
+        if (!blocks.mine(A.col[static_cast<std::size_t>(k)]))
+          remote.push_back(A.col[static_cast<std::size_t>(k)]);
+    }
+    std::sort(remote.begin(), remote.end());
+    remote.erase(std::unique(remote.begin(), remote.end()), remote.end());
+    blocks.values_at(x_, remote, remote_x);  // collective: every rank calls it
+  }
+  const std::int64_t first = blocks.first();
+  sph::extrapolate_wall_rows(ps, sys_, std::span<double>(x_), [&](std::int64_t c) {
+    if (blocks.mine(c)) return x_[static_cast<std::size_t>(c - first)];
+    return remote_x[static_cast<std::size_t>(std::lower_bound(remote.begin(), remote.end(), c) -
+                                             remote.begin())];
   });
 }
 
@@ -384,11 +420,6 @@ StepInfo Isph::advance(SimState& st) {
     else if (has_buffer_)
       lin.dirichlet = p_dir_;
     guarded([&] { solve_pressure(kernel, st, info, pp, lin); });
-    // Fluid only: a wall particle above the water line carries the linear extension of the
-    // hydrostatic pressure (negative there), which the contact line needs to stay still.
-    if (settings_.isph.clamp_negative)
-      for (std::size_t i = 0; i < n; ++i)
-        if (ps.kind[i] == Kind::Fluid) p_new_[i] = std::max(p_new_[i], 0.0);
     if (has_buffer_)
       for (std::size_t i = 0; i < n; ++i)
         if (buffer(i)) p_new_[i] = ps.pressure[i];
@@ -411,7 +442,11 @@ StepInfo Isph::advance(SimState& st) {
         continue;
       }
       u_new_[i] = u_star_[i] - (dt / rho0) * grad_[i];
-      const double acc = (u_new_[i] - u[i]).norm() / dt;
+      // Eq. 25's force limit takes the predictor's acceleration (g and viscosity), not the
+      // projection's: the pressure that removes a divergence scales as 1/dt, and so does its
+      // dU/dt, so limiting dt by it feeds back (the paper-spacing dam break went from 1.8 to
+      // 0.11 ms in 8 steps, to MPa pressures and a particle through a wall; docs/isph.md).
+      const double acc = (u_star_[i] - u[i]).norm() / dt;
       info.max_accel = std::max(info.max_accel, acc);
       if (!u_new_[i].allFinite()) {
         std::ostringstream o;

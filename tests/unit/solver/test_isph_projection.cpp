@@ -223,3 +223,70 @@ TEST(IsphProjection, HydrostaticConsistencyMakesStillWaterExact) {
       EXPECT_GT(worst, 0.1 * kRho0 * g * H);  // zero source and no moment term: p is not hydrostatic
   }
 }
+
+TEST(IsphProjection, WallRowsExtrapolateTheClampedFluid) {
+  // A fluid block on a wall layer (extrapolated wall rows). The fluid's values are set with
+  // tension in places and clamped at 0; extrapolate_wall_rows must then give every wet wall
+  // particle Sum_f W (p_f + rho0 g.(r_w - r_f)) / Sum_f W of the clamped fluid, recomputed
+  // here pair by pair (the walls start from unrelated values).
+  const double dr = 0.02, g = 9.81;
+  const sph::WendlandKernel kernel(2.0 * dr);
+  ParticleSet ps = block(8, 8, 8, dr);
+  const std::size_t nf = ps.size();
+  ps.resize(nf + 64);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      const std::size_t k = nf + static_cast<std::size_t>(8 * y + x);
+      ps.id[k] = k;
+      ps.kind[k] = Kind::Wall;
+      ps.position[k] = Vec3((x + 0.5) * dr, (y + 0.5) * dr, 0.0);
+      ps.normal[k] = Vec3(0, 0, 1);
+      ps.volume[k] = dr * dr * dr;
+      ps.mass[k] = kRho0 * ps.volume[k];
+      ps.density[k] = kRho0;
+    }
+  Lattice lat = sorted(std::move(ps), Vec3::Constant(-0.1), Vec3::Constant(0.3), false,
+                       kernel.support());
+  const ParticleSet& s = lat.ps;
+  const std::size_t n = s.size();
+  std::vector<std::uint8_t> surface(n, 0);
+  std::vector<Vec3> u_star(n, Vec3(0, 0, -g * 1e-3));
+  std::vector<std::int64_t> parent(n, -1);
+  sph::PpeSystem sys;
+  const sph::PpeParams pp{kRho0, 1e-3, Vec3(0, 0, -g), true};
+  sph::assemble_ppe(kernel, *lat.grid, s, pp, u_star, surface, parent, sys);
+  std::vector<double> x(sys.b.size());
+  std::size_t negative = 0;
+  for (std::size_t r = 0; r < x.size(); ++r) {
+    const Vec3& p = s.position[sys.particle_of[r]];
+    x[r] = s.kind[sys.particle_of[r]] == Kind::Wall
+               ? -5e4
+               : 3000 * std::sin(40 * p.x()) * std::cos(30 * p.y()) + 200 * (1 - p.z() / 0.16);
+    if (s.kind[sys.particle_of[r]] == Kind::Fluid && x[r] < 0) ++negative;
+    if (s.kind[sys.particle_of[r]] == Kind::Fluid) x[r] = std::max(x[r], 0.0);
+  }
+  ASSERT_GT(negative, 50u);
+  sph::extrapolate_wall_rows(s, sys, std::span<double>(x),
+                             [&](std::int64_t c) { return x[static_cast<std::size_t>(c)]; });
+  std::size_t walls = 0;
+  double worst = 0;
+  for (std::size_t r = 0; r < x.size(); ++r) {
+    const std::size_t w = sys.particle_of[r];
+    if (s.kind[w] != Kind::Wall) continue;
+    ASSERT_EQ(sys.role[w], sph::PpeRole::Unknown);  // every wall particle has fluid above it
+    double sw = 0, sp = 0;
+    for (std::size_t q = 0; q < x.size(); ++q) {
+      const std::size_t f = sys.particle_of[q];
+      if (s.kind[f] != Kind::Fluid) continue;
+      const double d = (s.position[w] - s.position[f]).norm();
+      if (d >= kernel.support()) continue;
+      const double wk = kernel.W(d);
+      sw += wk;
+      sp += wk * (x[q] + kRho0 * pp.gravity.dot(s.position[w] - s.position[f]));
+    }
+    ++walls;
+    worst = std::max(worst, std::abs(x[r] - sp / sw));
+  }
+  EXPECT_EQ(walls, 64u);
+  EXPECT_LE(worst, 1e-9);
+}

@@ -30,6 +30,9 @@
 namespace sphworks::solver {
 
 class PpeSolver;
+namespace detail {
+class RowBlocks;
+}
 
 class Isph final : public Scheme {
  public:
@@ -63,6 +66,10 @@ class Isph final : public Scheme {
   template <class K>
   void solve_pressure(const K& kernel, const SimState& state, StepInfo& info,
                       const sph::PpeParams& pp, const sph::PpeConsistency& lin);
+  // solver.ppe_negative_pressure = clamp: the fluid's rows of x_ at 0 and more, the wet wall
+  // rows extrapolated again from them (isph.cpp).
+  void clamp_negative_pressure(const ParticleSet& ps, const sph::PpeParams& pp,
+                               const detail::RowBlocks& blocks);
 
   Settings settings_;
   Distribution* dist_ = nullptr;

@@ -27,7 +27,7 @@ struct SimState {
   double dt_first = 0;        ///< s, the first step's (reference of the dt_min guard)
   double c0 = 0;              ///< m/s, resolved at t = 0 and kept across restarts
   double hydrostatic_level = 0;  ///< m, elevation of the initial free surface (Fourtakas)
-  double accel_prev = 0;         ///< m/s^2, ISPH: the last step's max |a| of the fluid (eq. 25)
+  double accel_prev = 0;         ///< m/s^2, ISPH: the last step's max |g + viscous| of the fluid (eq. 25)
   RunCounters counters;
   /// Verlet only: velocity and density at t_{n-1}, in the particles' storage order (empty:
   /// the next step is an Euler step, as at t = 0 and after a Shepard filter).

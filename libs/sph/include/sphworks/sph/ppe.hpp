@@ -351,6 +351,32 @@ void assemble_ppe(const K& kernel, const spatial::CellGrid& grid, const Particle
               static_cast<std::int64_t>(sys.particle_of.size()), threads, lin);
 }
 
+/// Extrapolated walls (PpeParams::extrapolated_walls): every wet wall row of this rank again
+/// from the fluid values now in x, e.g. after the fluid's negative values were clamped (the
+/// solver's solver.ppe_negative_pressure = clamp). A wall row reads fluid columns only, so one
+/// pass is its extrapolation exactly; the Dirichlet fluid values it holds in b stay as set.
+/// x: this rank's rows; column_value(c): x at global row c, this rank's or another's.
+template <class ColumnValue>
+void extrapolate_wall_rows(const ParticleSet& ps, const PpeSystem& sys, std::span<double> x,
+                           const ColumnValue& column_value) {
+  const CsrMatrix& A = sys.A;
+  const std::size_t rows = sys.particle_of.size();
+  if (x.size() != rows) throw Error("extrapolate_wall_rows: x needs one entry per row");
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::size_t a = sys.particle_of[r];
+    if (ps.kind[a] != Kind::Wall || sys.role[a] != PpeRole::Unknown) continue;
+    const std::int64_t self = A.row_begin + static_cast<std::int64_t>(r);
+    double diag = 0, sum = sys.b[r];
+    for (auto k = static_cast<std::size_t>(A.row_ptr[r]); k < static_cast<std::size_t>(A.row_ptr[r + 1]); ++k) {
+      if (A.col[k] == self)
+        diag = A.value[k];
+      else
+        sum -= A.value[k] * column_value(A.col[k]);
+    }
+    if (diag > 0) x[r] = sum / diag;
+  }
+}
+
 /// The pressure of every particle from the rows' values: row_value(r) for the particle of row
 /// r (a Dirichlet row's solution is its value), fictitious particles from their parents' (the
 /// links), orphans 0. Across ranks row_value answers for the ghosts' rows too.
