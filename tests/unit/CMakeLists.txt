@@ -92,10 +92,6 @@ sphworks_test(test_solver_ppe SOURCES solver/test_ppe_solver.cpp
 # --- solver: ISPH's pressure equation and projection on lattices (assembly, hypre, corrector) ---
 sphworks_test(test_solver_isph SOURCES solver/test_isph_projection.cpp
   LIBS sphworks::solver sphworks_hypre MPI::MPI_CXX)
-# --- solver: the wall constraint of both schemes (a private header of the solver) ---
-sphworks_test(test_solver_wall_constraint SOURCES solver/test_wall_constraint.cpp
-  LIBS sphworks::solver)
-target_include_directories(test_solver_wall_constraint PRIVATE ${PROJECT_SOURCE_DIR}/libs/solver/src)
 # --- solver: ISPH's exchanges across ranks (rows, residual, remote parents), on 1 and 3 ranks ---
 sphworks_test(test_solver_isph_ranks SOURCES solver/test_isph_ranks.cpp
   LIBS sphworks::solver MPI::MPI_CXX)

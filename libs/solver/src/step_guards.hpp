@@ -60,7 +60,7 @@ inline void remember_wall(std::uint32_t* slot_all, float* d2_all, const Vec3* no
 
 /// The wall constraint (docs/wcsph.md): a fluid particle may not come closer than kWallGap dr
 /// to the plane of a nearby wall particle (its normal points into the fluid), nor pass behind
-/// it, when it lies within 1.25 spacings of it sideways and less than one spacing behind the
+/// it, when it lies within one spacing of it sideways and less than one spacing behind the
 /// plane (deeper means it is beside a convex edge, not leaking through the face: left alone).
 /// Pressure alone does not stop a fast particle in a thin, unpressurised sheet from slipping
 /// between wall particles (seen in the SPHERIC dam break); this puts it back and removes its
@@ -71,13 +71,10 @@ inline bool constrain_to_walls(const std::uint32_t* slots, const Vec3* position,
                                const Vec3* normal, const std::uint8_t* flags, double dr, Vec3& x,
                                Vec3& u) {
   bool moved = false;
-  // The tile: 1.25 spacings sideways, not half: next to an edge the nearest particle of a face
-  // is often the edge's own (filed under another normal), so the face's nearest one may be a
-  // spacing away; and at a concave edge where sph-wall's merge left the corner column to one
-  // face, the other face's first column is 1.14 dr from the edge (SPHERIC tank at the paper's
-  // spacing), so a particle held 0.1 dr off the first face is 1.04 dr sideways of it
-  // (WallConstraint.ConcaveCornerHoldsAParticleOffBothFaces; docs/wcsph.md).
-  const double gap = kWallGap * dr, tile = 1.25 * dr;
+  // The tile: one spacing sideways, not half, because the nearest particle of a face near an
+  // edge is often the edge's own particle (filed under another normal), so the face's nearest
+  // one may be a spacing away.
+  const double gap = kWallGap * dr, tile = 1.0 * dr;
   // Two sweeps: a push off one face can put the particle behind another (a corner, or an edge
   // particle whose normal is the mean of its faces').
   for (int sweep = 0; sweep < 2 * kWallSlots; ++sweep) {
