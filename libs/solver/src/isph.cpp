@@ -46,6 +46,31 @@ double lowest_wall(const Settings& s, const SimState& st) {
   return lo;
 }
 
+
+// x at any global row: this rank's rows from x, the other ranks' rows (those named at
+// construction, fetched once; collective) from their owners. x must not change in between.
+class RowValues {
+ public:
+  RowValues(const detail::RowBlocks& blocks, std::span<const double> x,
+            std::vector<std::int64_t> remote)
+      : blocks_(blocks), x_(x), remote_(std::move(remote)) {
+    std::sort(remote_.begin(), remote_.end());
+    remote_.erase(std::unique(remote_.begin(), remote_.end()), remote_.end());
+    blocks.values_at(x, remote_, remote_x_);
+  }
+  double operator()(std::int64_t r) const {
+    if (blocks_.mine(r)) return x_[static_cast<std::size_t>(r - blocks_.first())];
+    const auto it = std::lower_bound(remote_.begin(), remote_.end(), r);
+    return remote_x_[static_cast<std::size_t>(it - remote_.begin())];
+  }
+
+ private:
+  const detail::RowBlocks& blocks_;
+  std::span<const double> x_;
+  std::vector<std::int64_t> remote_;
+  std::vector<double> remote_x_;
+};
+
 }  // namespace
 
 Isph::Isph(const Settings& settings, const SimState& initial, Distribution* dist)
@@ -310,15 +335,8 @@ void Isph::solve_pressure(const K& kernel, const SimState& st, StepInfo& info,
     const std::int64_t r = sys_.row_of[i] >= 0 ? sys_.row_of[i] : sys_.link[i].row;
     if (r >= 0 && !blocks.mine(r)) remote.push_back(r);
   }
-  std::sort(remote.begin(), remote.end());
-  remote.erase(std::unique(remote.begin(), remote.end()), remote.end());
-  std::vector<double> remote_x;
-  blocks.values_at(x_, remote, remote_x);
-  sph::scatter_pressure_by_row(sys_, pp, std::span<double>(p_new_), [&](std::int64_t r) {
-    if (blocks.mine(r)) return x_[static_cast<std::size_t>(r - blocks.first())];
-    const auto it = std::lower_bound(remote.begin(), remote.end(), r);
-    return remote_x[static_cast<std::size_t>(it - remote.begin())];
-  });
+  const RowValues values(blocks, x_, std::move(remote));
+  sph::scatter_pressure_by_row(sys_, pp, std::span<double>(p_new_), values);
 }
 
 void Isph::clamp_negative_pressure(const ParticleSet& ps, const sph::PpeParams& pp,
@@ -333,27 +351,18 @@ void Isph::clamp_negative_pressure(const ParticleSet& ps, const sph::PpeParams& 
   // it the walls kept the unclamped solution's tension: the paper-spacing dam break had -28 kPa
   // on wall particles beside fluid at 0, which sucked a lone particle through the -y wall at
   // t = 0.5 s (docs/isph.md "Negative pressure").
+  // A wall row's remote columns are fluid ghosts' rows; on one rank there are none.
   const sph::CsrMatrix& A = sys_.A;
   std::vector<std::int64_t> remote;
-  std::vector<double> remote_x;
-  if (dist_) {
-    for (std::size_t r = 0; r < rows; ++r) {
-      const std::size_t a = sys_.particle_of[r];
-      if (ps.kind[a] != Kind::Wall || sys_.role[a] != sph::PpeRole::Unknown) continue;
-      for (auto k = A.row_ptr[r]; k < A.row_ptr[r + 1]; ++k)
-        if (!blocks.mine(A.col[static_cast<std::size_t>(k)]))
-          remote.push_back(A.col[static_cast<std::size_t>(k)]);
-    }
-    std::sort(remote.begin(), remote.end());
-    remote.erase(std::unique(remote.begin(), remote.end()), remote.end());
-    blocks.values_at(x_, remote, remote_x);  // collective: every rank calls it
+  for (std::size_t r = 0; dist_ && r < rows; ++r) {
+    const std::size_t a = sys_.particle_of[r];
+    if (ps.kind[a] != Kind::Wall || sys_.role[a] != sph::PpeRole::Unknown) continue;
+    for (auto k = A.row_ptr[r]; k < A.row_ptr[r + 1]; ++k)
+      if (!blocks.mine(A.col[static_cast<std::size_t>(k)]))
+        remote.push_back(A.col[static_cast<std::size_t>(k)]);
   }
-  const std::int64_t first = blocks.first();
-  sph::extrapolate_wall_rows(ps, sys_, std::span<double>(x_), [&](std::int64_t c) {
-    if (blocks.mine(c)) return x_[static_cast<std::size_t>(c - first)];
-    return remote_x[static_cast<std::size_t>(std::lower_bound(remote.begin(), remote.end(), c) -
-                                             remote.begin())];
-  });
+  const RowValues values(blocks, x_, std::move(remote));  // collective: every rank calls it
+  sph::extrapolate_wall_rows(ps, sys_, std::span<double>(x_), values);
 }
 
 StepInfo Isph::advance(SimState& st) {

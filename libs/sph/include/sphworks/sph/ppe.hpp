@@ -367,7 +367,8 @@ void extrapolate_wall_rows(const ParticleSet& ps, const PpeSystem& sys, std::spa
     if (ps.kind[a] != Kind::Wall || sys.role[a] != PpeRole::Unknown) continue;
     const std::int64_t self = A.row_begin + static_cast<std::int64_t>(r);
     double diag = 0, sum = sys.b[r];
-    for (auto k = static_cast<std::size_t>(A.row_ptr[r]); k < static_cast<std::size_t>(A.row_ptr[r + 1]); ++k) {
+    const auto end = static_cast<std::size_t>(A.row_ptr[r + 1]);
+    for (auto k = static_cast<std::size_t>(A.row_ptr[r]); k < end; ++k) {
       if (A.col[k] == self)
         diag = A.value[k];
       else
