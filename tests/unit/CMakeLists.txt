@@ -60,8 +60,9 @@ sphworks_test(test_post_maps_unit SOURCES post/test_pressure_map.cpp post/test_d
 
 # --- solver: probes, forces per body ---
 sphworks_test(test_solver_probes SOURCES solver/test_probes.cpp solver/test_body_forces.cpp
-  solver/test_settings.cpp solver/test_inflow.cpp
+  solver/test_settings.cpp solver/test_inflow.cpp solver/test_wall_constraint.cpp
   LIBS sphworks::solver)
+target_include_directories(test_solver_probes PRIVATE ${PROJECT_SOURCE_DIR}/libs/solver/src)
 
 # --- io: solver outputs (XDMF index, CSV series, checkpoints) ---
 sphworks_test(test_io_solver_files

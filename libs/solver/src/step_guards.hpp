@@ -58,15 +58,47 @@ inline void remember_wall(std::uint32_t* slot_all, float* d2_all, const Vec3* no
   }
 }
 
+/// The signed distance of x in front of wall particle w's plane (its normal points into the
+/// fluid). A wall particle of the lattice layout (flag::kBehindSurface) sits half a spacing
+/// behind the surface: its plane is taken half a spacing in front of it, on the surface.
+inline double in_front_of(const Vec3* position, const Vec3* normal, const std::uint8_t* flags,
+                          std::uint32_t w, double dr, const Vec3& x) {
+  return (x - position[w]).dot(normal[w]) - ((flags[w] & flag::kBehindSurface) ? 0.5 * dr : 0.0);
+}
+
+/// Whether wall particle w's face reaches x sideways (`side`: x's offset from w in w's plane)
+/// because x sits in a concave edge between that face and another slot's face w2: x is
+/// displaced from w towards w2's face (against w2's normal), lies at w2's plane (within a
+/// spacing in front of it, at most half one behind), and within the tile along the edge. A
+/// face's nearest particle to a concave edge may be more than one spacing from it when the
+/// other face's particle took the edge's place in sph-wall's merge (the SPHERIC tank's x = 0 /
+/// y = 1 edge: 1.14 dr); without this a particle hugging one face slipped through the other
+/// there. At a convex edge x is displaced away from w2's face, so nothing changes there.
+inline bool beside_concave_edge(const std::uint32_t* slots, const Vec3* position,
+                                const Vec3* normal, const std::uint8_t* flags, double dr,
+                                std::uint32_t w, const Vec3& x, const Vec3& side, double tile) {
+  for (int k = 0; k < kWallSlots; ++k) {
+    const std::uint32_t w2 = slots[k];
+    if (w2 == kNoSlot || w2 == w) continue;
+    const Vec3& n2 = normal[w2];
+    if (n2.squaredNorm() < 0.5 || std::abs(n2.dot(normal[w])) > 0.5) continue;
+    const double toward = -side.dot(n2);
+    if (toward <= 0 || toward > 2.0 * dr) continue;
+    const double d2 = in_front_of(position, normal, flags, w2, dr, x);
+    if (d2 < -0.5 * dr || d2 > dr) continue;
+    if ((side + toward * n2).lpNorm<Eigen::Infinity>() <= tile) return true;
+  }
+  return false;
+}
+
 /// The wall constraint (docs/wcsph.md): a fluid particle may not come closer than kWallGap dr
 /// to the plane of a nearby wall particle (its normal points into the fluid), nor pass behind
 /// it, when it lies within one spacing of it sideways and less than one spacing behind the
 /// plane (deeper means it is beside a convex edge, not leaking through the face: left alone).
 /// Pressure alone does not stop a fast particle in a thin, unpressurised sheet from slipping
 /// between wall particles (seen in the SPHERIC dam break); this puts it back and removes its
-/// velocity into the wall. `slots` are the particle's kWallSlots entries. A wall particle of
-/// the lattice layout (flag::kBehindSurface) sits half a spacing behind the surface: its plane
-/// is taken half a spacing in front of it, on the surface. Returns whether it moved x.
+/// velocity into the wall. `slots` are the particle's kWallSlots entries. In a concave edge the
+/// tile reaches the other face (beside_concave_edge). Returns whether it moved x.
 inline bool constrain_to_walls(const std::uint32_t* slots, const Vec3* position,
                                const Vec3* normal, const std::uint8_t* flags, double dr, Vec3& x,
                                Vec3& u) {
@@ -83,10 +115,12 @@ inline bool constrain_to_walls(const std::uint32_t* slots, const Vec3* position,
     const Vec3& nw = normal[w];
     if (nw.squaredNorm() < 0.5) continue;
     const Vec3 rel = x - position[w];
-    const double along = rel.dot(nw);
-    const double d = along - ((flags[w] & flag::kBehindSurface) ? 0.5 * dr : 0.0);
+    const double d = in_front_of(position, normal, flags, w, dr, x);
     if (d >= gap || d < -dr) continue;
-    if ((rel - along * nw).lpNorm<Eigen::Infinity>() > tile) continue;
+    const Vec3 side = rel - rel.dot(nw) * nw;
+    if (side.lpNorm<Eigen::Infinity>() > tile &&
+        !beside_concave_edge(slots, position, normal, flags, dr, w, x, side, tile))
+      continue;
     x += (gap - d) * nw;
     const double un = u.dot(nw);
     if (un < 0) u -= un * nw;
