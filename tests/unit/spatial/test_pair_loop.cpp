@@ -204,10 +204,13 @@ TEST_P(PairLoopPeriodic, MatchesBruteForce) {
 // ActiveCells (active_cells.hpp): the loops given wet and near cells make the calls of the full
 // loops that involve a wet particle (pair loop: a or b; gather OfWet: a; FromWet: b), in the
 // same order per particle, and fewer calls in all. Wet: a slab on the low x face (next to the periodic
-// seam when x is periodic) and every 37th particle.
+// seam when x is periodic) and every 37th particle; or a checkerboard of cells, where a stencil
+// row of 2 reach + 1 cells breaks into up to reach + 1 ranges (spray: the ISPH `seed` still tank
+// crashed on it when the range arrays held two per row).
 TEST_P(PairLoopPeriodic, ActiveCellsLeaveOutOnlyDryCalls) {
   const std::array<bool, 3> m = GetParam();
   int configs = 0;
+  for (int pattern : {0, 1})
   for (int reach : {1, 2})
     for (const std::array<int, 3>& n :
          {std::array<int, 3>{5, 6, 7}, std::array<int, 3>{12, 5, 10}}) {
@@ -215,13 +218,21 @@ TEST_P(PairLoopPeriodic, ActiveCellsLeaveOutOnlyDryCalls) {
       const double radius = reach * s.grid.min_edge();
       const std::size_t N = s.pos.size();
       std::vector<char> wet(N);
-      for (std::size_t i = 0; i < N; ++i)
-        wet[i] = s.pos[i].x() < s.grid.box().lo.x() + 0.6 || i % 37 == 0;
+      for (std::size_t i = 0; i < N; ++i) {
+        if (pattern == 0) {
+          wet[i] = s.pos[i].x() < s.grid.box().lo.x() + 0.6 || i % 37 == 0;
+          continue;
+        }
+        int parity = 0;
+        for (int k = 0; k < 3; ++k)
+          parity += std::min(static_cast<int>(std::floor((s.pos[i][k] - s.grid.box().lo[k]) / 0.9)), n[k] - 1);
+        wet[i] = parity % 2 == 0;
+      }
       sphworks::spatial::ActiveCells active;
       active.build(s.grid, [&](std::size_t i) { return wet[i] != 0; });
       ASSERT_GT(active.wet_cells(), 0u);
       ASSERT_LT(active.wet_cells(), s.grid.num_cells());
-      const std::string what = "reach " + std::to_string(reach) + " periodic " +
+      const std::string what = "pattern " + std::to_string(pattern) + " reach " + std::to_string(reach) + " periodic " +
                                std::to_string(m[0]) + std::to_string(m[1]) + std::to_string(m[2]);
       using PerParticle = std::vector<std::vector<Pair>>;
       const auto record = [&](PerParticle& per) {
@@ -268,7 +279,7 @@ TEST_P(PairLoopPeriodic, ActiveCellsLeaveOutOnlyDryCalls) {
       expect_filtered(full, part, [&](const Pair& p) { return wet[p.b] != 0; }, "gather FromWet");
       ++configs;
     }
-  EXPECT_EQ(configs, 4);
+  EXPECT_EQ(configs, 8);
 }
 
 INSTANTIATE_TEST_SUITE_P(Axes, PairLoopPeriodic,

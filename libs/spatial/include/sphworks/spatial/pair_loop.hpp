@@ -127,10 +127,15 @@ inline int add_row(const CellGrid& g, std::span<const CellGrid::Index> cs, std::
   return count;
 }
 
-// Ranges of the stencils: a row gives at most two (it wraps once), a reach-2 half stencil has 13
-// rows, a reach-2 full stencil 25.
-inline constexpr int kMaxHalfRanges = 2 * (1 + CellGrid::kMaxReach * (2 * CellGrid::kMaxReach + 2));
-inline constexpr int kMaxFullRanges = 2 * (2 * CellGrid::kMaxReach + 1) * (2 * CellGrid::kMaxReach + 1);
+// Ranges of the stencils: at most one per cell. A row gives two when it wraps once, but with a
+// mask of wet cells (`only`) a row of 2 reach + 1 cells breaks into up to reach + 1 (a spray of
+// wet and dry cells), so the bound is the stencil's cell count: 62 for a reach-2 half stencil,
+// 125 for a full one. Two per row overflowed these arrays on the stack (a crash in the ISPH
+// `seed` still tank once its particles had scattered).
+inline constexpr int kStencilWidth = 2 * CellGrid::kMaxReach + 1;
+inline constexpr int kMaxHalfRanges =
+    CellGrid::kMaxReach * (1 + kStencilWidth + kStencilWidth * kStencilWidth);
+inline constexpr int kMaxFullRanges = kStencilWidth * kStencilWidth * kStencilWidth;
 
 // The half stencil of (i0, i1, i2): the cells of the (2 reach + 1)^3 block that follow the own
 // cell in linear order: d0 = 1..reach in its own row, then the rows d2 = 0, d1 = 1..reach and
