@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
-# ISPH at the paper's spacing (issue 6, `bench`; docs/performance.md "ISPH at the paper's
-# spacing"). SPHERIC test 2 at dr = 0.55/30 (108,540 fluid particles; 1 wall + 3 fictitious
-# layers: 260,208 particles in all), the recommended ISPH preset, STEPS steps from t = 0 as
+# ISPH at the paper's resolution (issue 6, `bench`; docs/performance.md "ISPH at the paper's
+# spacing"). SPHERIC test 2's `paper-isph` variant: dr = 0.55/30, periodic across the tank as
+# the paper's ISPH run (108,540 fluid particles; 1 wall + 3 fictitious layers: 173,722
+# particles in all, the paper's 173,720), the recommended ISPH preset, STEPS steps from t = 0 as
 #   1 rank x 2 threads and 2 ranks x 1 thread (the pressure equation distributed over the ranks).
-# Usage: bench_isph_paper.sh BUILD_DIR SOURCE_DIR [STEPS]   (default 10 steps)
+# VARIANT `paper` runs the whole tank instead (y walls: 260,208 particles).
+# Usage: bench_isph_paper.sh BUILD_DIR SOURCE_DIR [STEPS [VARIANT]]   (default 10, paper-isph)
 # Prints, per run: seconds per step, the pressure solve's share (setup: matrix, vectors and
 # BoomerAMG; solve: BiCGSTAB) from out/ppe.csv, particle-steps/s, peak memory, and the time that
 # the paper's 6 s of flow would take at that rate with the run's mean time step.
 set -euo pipefail
-build="$1"; src="$2"; steps="${3:-10}"
+build="$1"; src="$2"; steps="${3:-10}"; variant="${4:-paper-isph}"
 case_file="$src/cases/spheric-test2/case.toml"
 dir="$build/bench-isph-paper"
 rm -rf "$dir"
 mkdir -p "$dir/inputs"
-"$build/apps/sph-mesh2particles/sph-mesh2particles" -q "$case_file" --variant paper --out-dir "$dir/inputs"
-"$build/apps/sph-wall/sph-wall" -q "$case_file" --variant paper --run-dir "$dir/inputs"
+"$build/apps/sph-mesh2particles/sph-mesh2particles" -q "$case_file" --variant "$variant" --out-dir "$dir/inputs"
+"$build/apps/sph-wall/sph-wall" -q "$case_file" --variant "$variant" --run-dir "$dir/inputs"
 mpiexec_cmd=(mpiexec --oversubscribe --bind-to none)
 [ "$(id -u)" = 0 ] && mpiexec_cmd+=(--allow-run-as-root)
 
@@ -25,7 +27,7 @@ run() {  # ranks threads
   local start end
   start=$(date +%s.%N)
   OMP_NUM_THREADS="$t" "${mpiexec_cmd[@]}" -n "$n" "$build/apps/sph-solve/sph-solve" \
-    "$case_file" --variant paper --set solver.scheme=isph --set output.interval=10 \
+    "$case_file" --variant "$variant" --set solver.scheme=isph --set output.interval=10 \
     --set output.progress_interval=60 --set "solver.threads=$t" --until-step "$steps" \
     --run-dir "$dir/$name" > "$dir/$name.log" 2>&1
   end=$(date +%s.%N)
