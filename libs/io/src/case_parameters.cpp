@@ -314,6 +314,19 @@ void solver_section(ParameterTable& t) {
           "back-wall jet plunges, docs/isph.md) or `keep` them.")
             .one_of({"keep", "clamp"})
             .defaults_to("\"clamp\""));
+  t.add(P("solver.ppe_surface", T::String, "",
+          "ISPH: the free-surface particles' rows, `dirichlet` (their pressure is set: p = 0 "
+          "half a spacing beyond them with the hydrostatic consistency) or `air` (unknowns, "
+          "each row closed by the empty part of its support as air at p = 0 on the surface, so "
+          "that a thin sheet can carry pressure; docs/isph.md \"Free surface\").")
+            .one_of({"dirichlet", "air"})
+            .defaults_to("\"dirichlet\""));
+  t.add(P("solver.ppe_air_depth", T::Real, "dr",
+          "ISPH with solver.ppe_surface = air: the sheets whose surface rows are closed by air "
+          "are those with less fluid than this below the surface particle along its normal; "
+          "the surface of deeper water keeps its Dirichlet rows.")
+            .above(0)
+            .defaults_to("3"));
   t.add(P("solver.u_ref", T::Real, "m/s",
           "ISPH: U of eq. 25 is max(u_ref, max |u|); 0: sqrt(2 |g| H), the front speed of a "
           "dam break of the initial depth H.")

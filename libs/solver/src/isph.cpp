@@ -284,8 +284,15 @@ void Isph::solve_pressure(const K& kernel, const SimState& st, StepInfo& info,
   if (dist_) ghost_flags = dist_->ghost();
   // Extrapolated wall rows read their fluid neighbours only: walls away from the water are
   // not visited.
-  sph::ppe_rows(kernel, grid, ps, surface_, sys_, blocks.first(), threads, ghost_flags,
-                pp.extrapolated_walls ? wet() : nullptr);
+  // With the air closure the air-closed surface rows are unknowns; the other surface rows and
+  // the inflow buffers stay Dirichlet.
+  if (!lin.air.empty()) {
+    dirichlet_rows_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      dirichlet_rows_[i] = static_cast<std::uint8_t>(surface_[i] && !lin.air[i]);
+  }
+  sph::ppe_rows(kernel, grid, ps, lin.air.empty() ? surface_ : dirichlet_rows_, sys_,
+                blocks.first(), threads, ghost_flags, pp.extrapolated_walls ? wet() : nullptr);
   if (dist_) {
     // A ghost's row and role are its owner's (a ghost wall's wetness is decided where its
     // neighbourhood is complete); then the parents' links, from the ranks that hold them.
@@ -424,10 +431,33 @@ StepInfo Isph::advance(SimState& st) {
     // Pressure Poisson equation (eq. 23), solved from the last pressure.
     sph::PpeParams pp{rho0, dt, g, settings_.isph.extrapolated_walls};
     sph::PpeConsistency lin;
-    if (settings_.isph.hydrostatic_consistency)
-      lin = {Vec3(rho0 * detail::hydrostatic_gravity(settings_)), p_dir_};
-    else if (has_buffer_)
+    if (settings_.isph.hydrostatic_consistency) {
+      lin.gradient = Vec3(rho0 * detail::hydrostatic_gravity(settings_));
       lin.dirichlet = p_dir_;
+    } else if (has_buffer_)
+      lin.dirichlet = p_dir_;
+    if (settings_.isph.surface_air) {
+      if (!(air_c0_ > 0)) air_c0_ = sph::lattice_diagonal(kernel, settings_.dr);
+      // Only in a sheet: a surface particle with less fluid than solver.ppe_air_depth below it
+      // along its (Marrone) normal; the surface of deep water keeps its Dirichlet row.
+      depth_.assign(n, 0.0);
+      spatial::for_each_neighbour(
+          grid, std::span<const Vec3>(ps.position), kernel.support(),
+          [&](std::size_t a, std::size_t b, const Vec3& r_ab, double) {
+            if (kind[a] != Kind::Fluid || kind[b] != Kind::Fluid || !surface_[a]) return;
+            const double nn = normal_[a].norm();
+            if (nn > 0) depth_[a] = std::max(depth_[a], r_ab.dot(normal_[a]) / nn);
+          },
+          threads, wet(), spatial::Gather::OfWet);
+      const double sheet = settings_.isph.air_depth * settings_.dr;
+      air_.assign(n, 0);
+      for (std::size_t i = 0; i < n; ++i)
+        air_[i] = static_cast<std::uint8_t>(surface_[i] && kind[i] == Kind::Fluid && !buffer(i) &&
+                                            depth_[i] < sheet);
+      lin.air = air_;
+      lin.air_c0 = air_c0_;
+      lin.air_dr = settings_.dr;
+    }
     guarded([&] { solve_pressure(kernel, st, info, pp, lin); });
     if (has_buffer_)
       for (std::size_t i = 0; i < n; ++i)

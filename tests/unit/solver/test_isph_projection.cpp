@@ -202,7 +202,10 @@ TEST(IsphProjection, HydrostaticConsistencyMakesStillWaterExact) {
   sph::PpeParams pp{kRho0, dt, Vec3(0, 0, -g), false};
   for (const bool consistent : {false, true}) {
     sph::PpeConsistency lin;
-    if (consistent) lin = {Vec3(0, 0, -kRho0 * g), value};
+    if (consistent) {
+      lin.gradient = Vec3(0, 0, -kRho0 * g);
+      lin.dirichlet = value;
+    }
     sph::assemble_ppe(kernel, *lat.grid, ps, pp, u_star, known, parent, sys, 0, lin);
     solver::PpeSolverSettings ss;
     ss.tolerance = 1e-12;
@@ -289,4 +292,109 @@ TEST(IsphProjection, WallRowsExtrapolateTheClampedFluid) {
   }
   EXPECT_EQ(walls, 64u);
   EXPECT_LE(worst, 1e-9);
+}
+
+TEST(IsphProjection, AirClosedSurfaceRowsKeepStillWaterExact) {
+  // The block of the test above, its top layer now unknowns closed by air (sph/ppe.hpp) instead
+  // of Dirichlet rows; sides and bottom Dirichlet at their hydrostatic value. The completed
+  // stencil is Brookshaw's on a full lattice: the hydrostatic pressure is its solution.
+  const double dr = 0.02, g = 9.81, dt = 1e-3;
+  const sph::WendlandKernel kernel(2.0 * dr);
+  Lattice lat = sorted(block(12, 12, 12, dr), Vec3::Constant(-0.2), Vec3::Constant(0.44), false,
+                       kernel.support());
+  ParticleSet& ps = lat.ps;
+  const std::size_t n = ps.size();
+  const double H = 12 * dr, margin = kernel.support();
+  std::vector<std::uint8_t> known(n, 0), air(n, 0);
+  std::vector<double> value(n, 0.0);
+  std::vector<Vec3> u_star(n, Vec3(0, 0, -g * dt));
+  std::size_t closed = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& x = ps.position[i];
+    const bool side = x.x() < margin || x.x() > H - margin || x.y() < margin ||
+                      x.y() > H - margin || x.z() < margin;
+    value[i] = kRho0 * g * (H - x.z());
+    if (side) known[i] = 1;
+    else if (x.z() > H - dr) air[i] = 1, ++closed;
+  }
+  ASSERT_EQ(closed, 16u);  // the 4 x 4 top particles away from the sides
+  std::vector<std::int64_t> parent(n, -1);
+  sph::PpeSystem sys;
+  sph::PpeParams pp{kRho0, dt, Vec3(0, 0, -g), false};
+  sph::PpeConsistency lin;
+  lin.gradient = Vec3(0, 0, -kRho0 * g);
+  lin.dirichlet = value;
+  lin.air = air;
+  lin.air_c0 = sph::lattice_diagonal(kernel, dr);
+  lin.air_dr = dr;
+  sph::assemble_ppe(kernel, *lat.grid, ps, pp, u_star, known, parent, sys, 0, lin);
+  EXPECT_EQ(sys.dirichlet, n - sys.unknowns);
+  solver::PpeSolverSettings ss;
+  ss.tolerance = 1e-12;
+  solver::PpeSolver solver(ss, MPI_COMM_SELF);
+  std::vector<double> x(sys.b.size(), 0.0);
+  ASSERT_TRUE(solver.solve(sys.A, sys.b, x).converged);
+  std::vector<double> p(n);
+  sph::scatter_pressure(sys, pp, x, p);
+  double worst = 0, top = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (known[i]) continue;
+    const double e = std::abs(p[i] - value[i]);
+    worst = std::max(worst, e);
+    if (air[i]) top = std::max(top, e);
+  }
+  std::cout << "air-closed top layer: max |p - rho g (H - z)| = " << worst / (kRho0 * g * H)
+            << " rho g H (top layer " << top / (kRho0 * g * H) << ")\n";
+  EXPECT_LE(worst, 1e-9 * kRho0 * g * H);
+}
+
+TEST(IsphProjection, AirClosedSheetCarriesPressureWhereDirichletCannot) {
+  // One layer of particles, every one a surface particle, converging in x (u* = -k x e_x, no
+  // gravity). As Dirichlet rows they are all at p = 0 whatever the flow; closed by air they
+  // take the pressure that resists the convergence: positive, largest in the middle.
+  const double dr = 0.02, dt = 1e-3, k = 5.0;
+  const sph::WendlandKernel kernel(2.0 * dr);
+  Lattice lat = sorted(block(16, 16, 1, dr), Vec3::Constant(-0.2), Vec3::Constant(0.52), false,
+                       kernel.support());
+  ParticleSet& ps = lat.ps;
+  const std::size_t n = ps.size();
+  const double mid = 8 * dr;
+  std::vector<Vec3> u_star(n);
+  for (std::size_t i = 0; i < n; ++i) u_star[i] = Vec3(-k * (ps.position[i].x() - mid), 0, 0);
+  std::vector<std::uint8_t> surface(n, 1), none(n, 0);
+  std::vector<std::int64_t> parent(n, -1);
+  sph::PpeParams pp{kRho0, dt, Vec3::Zero(), false};
+  solver::PpeSolverSettings ss;
+  ss.tolerance = 1e-12;
+  for (const bool with_air : {false, true}) {
+    sph::PpeSystem sys;
+    sph::PpeConsistency lin;
+    if (with_air) {
+      lin.air = surface;
+      lin.air_c0 = sph::lattice_diagonal(kernel, dr);
+      lin.air_dr = dr;
+    }
+    sph::assemble_ppe(kernel, *lat.grid, ps, pp, u_star, with_air ? none : surface, parent, sys,
+                      0, lin);
+    solver::PpeSolver solver(ss, MPI_COMM_SELF);
+    std::vector<double> x(sys.b.size(), 0.0);
+    ASSERT_TRUE(solver.solve(sys.A, sys.b, x).converged);
+    std::vector<double> p(n);
+    sph::scatter_pressure(sys, pp, x, p);
+    double centre = 0, edge = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& r = ps.position[i];
+      if (std::abs(r.y() - mid) > dr) continue;
+      if (std::abs(r.x() - mid) < dr) centre = std::max(centre, p[i]);
+      if (r.x() < dr) edge = std::max(edge, p[i]);
+    }
+    std::cout << (with_air ? "air-closed" : "Dirichlet") << " sheet: p at the centre " << centre
+              << " Pa, at the edge " << edge << " Pa\n";
+    if (with_air) {
+      EXPECT_GT(centre, 10.0);  // kRho0 k dr^2-ish: tens of Pa at these numbers
+      EXPECT_GT(centre, 2 * edge);
+    } else {
+      EXPECT_EQ(centre, 0.0);
+    }
+  }
 }

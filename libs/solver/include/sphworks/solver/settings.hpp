@@ -68,6 +68,10 @@ struct IsphSettings {
   /// Negative pressures of the solve set to 0 before the corrector (water in tension next to
   /// air cavitates; docs/isph.md).
   bool clamp_negative = true;
+  /// Free-surface particles are unknowns whose rows are closed by the missing part of their
+  /// support as air at p = 0 on the surface (true), not Dirichlet rows (sph/ppe.hpp).
+  bool surface_air = false;
+  double air_depth = 3;  ///< dr: air-closed are the surface particles with less fluid below
   double u_ref = 0;              ///< m/s, U of eq. 25 is max(u_ref, max |u|); 0: sqrt(2 g H)
   double surface_fraction = 0;   ///< free surface below this fraction of the lattice div r; 0: per kernel
   bool marrone = true;           ///< free surface by Marrone et al. 2010 instead of div r

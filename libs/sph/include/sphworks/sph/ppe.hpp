@@ -29,6 +29,19 @@
 // itself, half a spacing beyond the surface particle (each particle stands for a cube dr^3
 // around it), i.e. p_s = -(dr/2) G . n_s.
 //
+// Air closure (optional, PpeConsistency::air). A Dirichlet surface particle cannot carry
+// pressure, so a sheet thinner than the support, all surface particles, has nothing to resist
+// its convergence (docs/isph.md "Free surface"). Instead such a particle may be an unknown whose
+// row is completed by the empty part of its support, taken as one "air" neighbour: coefficient
+// c_air = C0 - Sum_b c_ab (C0: the sum over a full lattice, lattice_diagonal()), at the
+// centroid d = m_a / c_air of the missing part (a full stencil's first moment is zero). The
+// surface, p = 0, lies half a spacing from the particle towards it (each particle stands for a
+// cube dr^3), and the pressure is taken linear along d through it:
+// p_air = p_a (1 - |d| / (dr/2)), so c_air (p_a - p_air) = c_air (2 |d| / dr) p_a, a term of
+// the diagonal. The completed stencil is Brookshaw's on a full lattice, so still water stays
+// exact, and the row takes no consistency term. A lone particle gets p = (its source) / (2 C0
+// |d| / dr).
+//
 // Assembly by gather (spatial::for_each_neighbour): bit-identical for any thread count. Columns
 // within a row are ascending (a fictitious neighbour merged into its parent's entry).
 #include "sphworks/core/error.hpp"
@@ -112,7 +125,29 @@ inline void parent_indices(const ParticleSet& ps, std::vector<std::int64_t>& out
 struct PpeConsistency {
   std::optional<Vec3> gradient;           ///< an estimate of grad p (the solver: rho0 g), Pa/m
   std::span<const double> dirichlet;      ///< per particle, the value of a Dirichlet particle, Pa
+  /// Air closure: per particle, 1 for an unknown free-surface row closed by air; empty: off.
+  /// air_c0: lattice_diagonal() of the kernel at the spacing air_dr.
+  std::span<const std::uint8_t> air;
+  double air_c0 = 0, air_dr = 0;
 };
+
+/// Sum_b c_ab over a full simple cubic lattice of spacing dr (V_b = dr^3) around a node: the
+/// diagonal of an interior row on the lattice (the air closure's C0).
+template <class K>
+double lattice_diagonal(const K& kernel, double dr) {
+  const double R = kernel.support(), eta2 = eta2_of(kernel.h);
+  const int m = static_cast<int>(std::ceil(R / dr));
+  double c0 = 0;
+  for (int i = -m; i <= m; ++i)
+    for (int j = -m; j <= m; ++j)
+      for (int k = -m; k <= m; ++k) {
+        const double r2 = dr * dr * (i * i + j * j + k * k);
+        const double r = std::sqrt(r2);
+        if (!(r2 > 0) || r >= R) continue;
+        c0 += -2.0 * dr * dr * dr * r * kernel.dW(r) / (r2 + eta2);
+      }
+  return c0;
+}
 
 // The assembly in three phases, so that a run across ranks can share what the other ranks'
 // rows need between them (solver/isph.cpp); assemble_ppe() runs them on one rank.
@@ -221,6 +256,8 @@ void ppe_entries(const K& kernel, const spatial::CellGrid& grid, const ParticleS
     throw Error("ppe_entries: u_star, the rows and the links need one entry per particle");
   if (!lin.dirichlet.empty() && lin.dirichlet.size() != n)
     throw Error("ppe_entries: the Dirichlet values need one entry per particle");
+  if (!lin.air.empty() && (lin.air.size() != n || !(lin.air_c0 > 0) || !(lin.air_dr > 0)))
+    throw Error("ppe_entries: the air closure needs one flag per particle, C0 > 0 and dr > 0");
   if (!(pp.dt > 0)) throw Error("ppe_entries: the time step must be positive");
   if (sys.wall_rows_wet && !pp.extrapolated_walls)
     throw Error("ppe_entries: wall rows restricted to wet cells need extrapolated walls");
@@ -237,7 +274,8 @@ void ppe_entries(const K& kernel, const spatial::CellGrid& grid, const ParticleS
   sys.entries_.resize(static_cast<std::size_t>(sys.offset_[n]));
   sys.fill_.assign(n, 0);
   std::vector<double> diag(n, 0.0), rhs(n, 0.0);
-  std::vector<Vec3> moment(with_gradient ? n : 0, Vec3::Zero());
+  const bool with_air = !lin.air.empty();
+  std::vector<Vec3> moment(with_gradient || with_air ? n : 0, Vec3::Zero());
 
   const double src = pp.rho0 / pp.dt;
   detail::gather_rows(
@@ -267,7 +305,7 @@ void ppe_entries(const K& kernel, const spatial::CellGrid& grid, const ParticleS
         diag[a] += c;
         if (sys.role[a] == PpeRole::Dirichlet) return;
         rhs[a] += src * V * (w / r) * (u_star[a] - u_star[b]).dot(r_ab);
-        if (with_gradient) moment[a] += c * r_ab;
+        if (with_gradient || with_air) moment[a] += c * r_ab;
         if (kind[b] == Kind::Fictitious) {
           const PpeLink& l = sys.link[b];
           if (l.row < 0) return;  // orphan: no pressure of its own (treated as p = 0)
@@ -286,6 +324,21 @@ void ppe_entries(const K& kernel, const spatial::CellGrid& grid, const ParticleS
         slot = {sys.row_of[b], -c};
       },
       threads);
+
+  // The air closure of the unknown surface rows (see the header comment); a row whose support
+  // is full (c_air <= 0) stays as it is, with its consistency term.
+  std::vector<std::uint8_t> closed(with_air ? n : 0, 0);
+  if (with_air) {
+    for (const std::size_t a : sys.particle_of) {
+      if (!lin.air[a] || kind[a] != Kind::Fluid || sys.role[a] != PpeRole::Unknown) continue;
+      const double c_air = lin.air_c0 - diag[a];
+      if (!(c_air > 0)) continue;
+      // The air no nearer than the surface and within the support.
+      const double d = std::clamp(moment[a].norm() / c_air, 0.5 * lin.air_dr, R);
+      diag[a] += c_air * 2.0 * d / lin.air_dr;
+      closed[a] = 1;
+    }
+  }
 
   // Sort and merge each row's entries in place, then compact into CSR.
   std::vector<std::int64_t> len(n, 0);
@@ -327,7 +380,8 @@ void ppe_entries(const K& kernel, const spatial::CellGrid& grid, const ParticleS
       A.value[static_cast<std::size_t>(A.row_ptr[r] + k)] = e[k].second;
     }
     if (sys.role[a] == PpeRole::Unknown)
-      sys.b[r] = with_gradient ? rhs[a] + moment[a].dot(*lin.gradient) : rhs[a];
+      sys.b[r] = with_gradient && !(with_air && closed[a]) ? rhs[a] + moment[a].dot(*lin.gradient)
+                                                           : rhs[a];
     else
       sys.b[r] = A.value[static_cast<std::size_t>(A.row_ptr[r])] * dir_value(a);  // diagonal only
   }
