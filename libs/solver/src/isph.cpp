@@ -409,13 +409,20 @@ StepInfo Isph::advance(SimState& st) {
   sph::with_kernel(ph.kernel, h, [&](const auto& kernel) {
     const double R = kernel.support();
     // Predictor (eq. 22): the laminar term and, for the wall constraint, the nearest wall
-    // particles of each fluid particle.
+    // particles of each fluid particle; with the air closure also the depth of fluid below
+    // each surface particle along its (Marrone) normal.
+    const bool air = settings_.isph.surface_air;
+    if (air) depth_.assign(n, 0.0);
     spatial::for_each_neighbour(
         grid, std::span<const Vec3>(ps.position), R,
         [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
           if (kind[a] != Kind::Fluid || !(r2 > 0)) return;
           if (kind[b] == Kind::Wall)
             detail::remember_wall(wall_slot_.data(), wall_d2_.data(), ps.normal.data(), a, b, r2);
+          if (air && kind[b] == Kind::Fluid && surface_[a]) {
+            const double nn = normal_[a].norm();
+            if (nn > 0) depth_[a] = std::max(depth_[a], r_ab.dot(normal_[a]) / nn);
+          }
           if (visc == 0) return;
           const double r = std::sqrt(r2);
           const Vec3 gw = (kernel.dW(r) / r) * r_ab;
@@ -436,19 +443,10 @@ StepInfo Isph::advance(SimState& st) {
       lin.dirichlet = p_dir_;
     } else if (has_buffer_)
       lin.dirichlet = p_dir_;
-    if (settings_.isph.surface_air) {
+    if (air) {
       if (!(air_c0_ > 0)) air_c0_ = sph::lattice_diagonal(kernel, settings_.dr);
       // Only in a sheet: a surface particle with less fluid than solver.ppe_air_depth below it
-      // along its (Marrone) normal; the surface of deep water keeps its Dirichlet row.
-      depth_.assign(n, 0.0);
-      spatial::for_each_neighbour(
-          grid, std::span<const Vec3>(ps.position), kernel.support(),
-          [&](std::size_t a, std::size_t b, const Vec3& r_ab, double) {
-            if (kind[a] != Kind::Fluid || kind[b] != Kind::Fluid || !surface_[a]) return;
-            const double nn = normal_[a].norm();
-            if (nn > 0) depth_[a] = std::max(depth_[a], r_ab.dot(normal_[a]) / nn);
-          },
-          threads, wet(), spatial::Gather::OfWet);
+      // (depth_, from the predictor's pass); the surface of deep water keeps its Dirichlet row.
       const double sheet = settings_.isph.air_depth * settings_.dr;
       air_.assign(n, 0);
       for (std::size_t i = 0; i < n; ++i)

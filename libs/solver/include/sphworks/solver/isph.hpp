@@ -86,7 +86,8 @@ class Isph final : public Scheme {
   bool has_buffer_ = false;  // an inflow buffer in the storage (Dirichlet rows of its own)
   std::vector<std::uint8_t> surface_;
   // Air closure (solver.ppe_surface = air): the surface rows closed by air, and the rows that
-  // stay Dirichlet (inflow buffers); air_c0_ is the full lattice's diagonal (sph/ppe.hpp).
+  // stay Dirichlet (the other surface rows, inflow buffers); air_c0_ is the full lattice's
+  // diagonal (sph/ppe.hpp).
   std::vector<std::uint8_t> air_, dirichlet_rows_;
   double air_c0_ = 0;
   std::vector<double> depth_;  // m, fluid below each surface particle along its normal
