@@ -81,10 +81,11 @@ foreach(n 2 3)
     ENVIRONMENT OMP_NUM_THREADS=1)
 endforeach()
 
-# --- sph: optional operators (Shepard, free surface, shifting, kernel correction, Adami walls) ---
+# --- sph: optional operators (Shepard, free surface, shifting, kernel correction, Adami walls,
+#     the eddy viscosity) ---
 sphworks_test(test_sph_operators
   SOURCES sph/test_shepard.cpp sph/test_free_surface.cpp sph/test_shifting.cpp
-          sph/test_kernel_correction.cpp sph/test_boundary_adami.cpp
+          sph/test_kernel_correction.cpp sph/test_boundary_adami.cpp sph/test_eddy_viscosity.cpp
   LIBS sphworks::sph sphworks::spatial)
 
 # --- solver: the ISPH pressure Poisson solve through hypre, the MPI session ---

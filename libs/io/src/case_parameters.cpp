@@ -327,6 +327,19 @@ void solver_section(ParameterTable& t) {
           "the surface of deeper water keeps its Dirichlet rows.")
             .above(0)
             .defaults_to("3"));
+  t.add(P("solver.turbulence", T::String, "",
+          "ISPH: `none` (the laminar term of fluid.nu only) or `smagorinsky` (an eddy "
+          "viscosity (Cs dr)^2 |S| from each fluid particle's strain rate added to nu in the "
+          "laminar term: the dissipation of the breaking and splashing flow that a coarse "
+          "spacing does not resolve, docs/isph.md \"Eddy viscosity\").")
+            .one_of({"none", "smagorinsky"})
+            .defaults_to("\"none\""));
+  t.add(P("solver.smagorinsky_cs", T::Real, "",
+          "ISPH with solver.turbulence = smagorinsky: the Smagorinsky constant Cs, the filter "
+          "width being lattice.dr (DualSPHysics's SPS uses 0.12; 0.2 gave the best SPHERIC `ci` "
+          "heights, docs/isph.md \"Measured\").")
+            .above(0)
+            .defaults_to("0.12"));
   t.add(P("solver.u_ref", T::Real, "m/s",
           "ISPH: U of eq. 25 is max(u_ref, max |u|); 0: sqrt(2 |g| H), the front speed of a "
           "dam break of the initial depth H.")

@@ -6,6 +6,7 @@
 #include "sphworks/solver/body_forces.hpp"
 #include "sphworks/solver/ppe_solver.hpp"
 #include "sphworks/spatial/pair_loop.hpp"
+#include "sphworks/sph/eddy_viscosity.hpp"
 #include "sphworks/sph/free_surface.hpp"
 #include "sphworks/sph/free_surface_marrone.hpp"
 #include "sphworks/sph/isph_terms.hpp"
@@ -26,6 +27,11 @@
 namespace sphworks::solver {
 
 namespace {
+
+// A fluid particle is water, not a drop or a jet a particle thick, when its fluid neighbours'
+// sum V W reaches this (Wendland at alpha 2 on the lattice: 0.64 under a flat surface, 0.32 in a
+// single layer, 0.09 along a line of particles).
+constexpr double kWaterFill = 0.25;
 
 PpeSolverSettings solver_settings(const Settings& s) {
   PpeSolverSettings p;
@@ -237,6 +243,28 @@ void Isph::prepare(SimState& st) {
   });
 }
 
+// solver.turbulence = smagorinsky (sph/eddy_viscosity.hpp): nu_t of every fluid particle from
+// the velocities at the step's start, the owners' values on the ghosts (a ghost's sum is partial).
+void Isph::eddy_viscosity(const SimState& st) {
+  nu_t_max_ = 0;
+  const double cs = settings_.isph.smagorinsky_cs;
+  if (!(cs > 0)) return;
+  const ParticleSet& ps = st.particles;
+  const std::size_t n = ps.size();
+  nu_t_.resize(n);
+  grad_u_.resize(n);
+  sph::with_kernel(settings_.physics.kernel, settings_.h(), [&](const auto& kernel) {
+    sph::smagorinsky_viscosity(kernel, active_grid(), ps, settings_.physics.rho0,
+                               cs * settings_.dr, nu_t_, grad_u_, settings_.threads, wet());
+  });
+  for (std::size_t i = 0; i < n; ++i)
+    if (!ghost(i)) nu_t_max_ = std::max(nu_t_max_, nu_t_[i]);
+  if (dist_) {
+    dist_->refresh(nu_t_);
+    nu_t_max_ = dist_->max(nu_t_max_);
+  }
+}
+
 double Isph::time_step(const SimState& st, StepInfo& info) const {
   if (settings_.time.dt_fixed > 0) {
     info.dt_limit = "fixed";
@@ -258,7 +286,8 @@ double Isph::time_step(const SimState& st, StepInfo& info) const {
     dt = 0.25 * std::sqrt(h / F);
     info.dt_limit = "acceleration (0.25 sqrt(h/F))";
   }
-  const double nu = settings_.physics.laminar_factor > 0 ? settings_.physics.nu : 0;
+  const double nu =
+      settings_.physics.laminar_factor > 0 ? settings_.physics.nu + nu_t_max_ : 0;
   if (nu > 0 && 0.125 * h * h / nu < dt) {
     dt = 0.125 * h * h / nu;
     info.dt_limit = "viscosity (0.125 h^2/nu)";
@@ -370,6 +399,15 @@ void Isph::clamp_negative_pressure(const ParticleSet& ps, const sph::PpeParams& 
   }
   const RowValues values(blocks, x_, std::move(remote));  // collective: every rank calls it
   sph::extrapolate_wall_rows(ps, sys_, std::span<double>(x_), values);
+  // A wall particle that sees no water, only drops or a jet a particle thick, holds no tension:
+  // with the linear extension a drop on a vertical wall hung from the wall particles above it
+  // (-600 Pa beside a drop at 0 in the SPHERIC `ci` run, which climbed the x = 0 corner at
+  // 1 m/s against gravity and left over the top). Still water's contact line is not touched.
+  if (!wall_holds_tension_.empty())
+    for (std::size_t r = 0; r < rows; ++r) {
+      const std::size_t a = sys_.particle_of[r];
+      if (ps.kind[a] == Kind::Wall && !wall_holds_tension_[a]) x_[r] = std::max(x_[r], 0.0);
+    }
 }
 
 StepInfo Isph::advance(SimState& st) {
@@ -386,6 +424,7 @@ StepInfo Isph::advance(SimState& st) {
     if (ps.kind[i] == Kind::Fluid && !ghost(i))
       info.max_speed = std::max(info.max_speed, ps.velocity[i].norm());
   if (dist_) info.max_speed = dist_->max(info.max_speed);
+  eddy_viscosity(st);
   info.dt = time_step(st, info);
   const double dt = info.dt;
   guarded([&] {
@@ -405,6 +444,16 @@ StepInfo Isph::advance(SimState& st) {
   const double* m = ps.mass.data();
   const double eta2 = sph::eta2_of(h);
   const double visc = 0.5 * ph.laminar_factor * ph.nu;  // K nu / (rho_a + rho_b) times rho0
+  // With the eddy viscosity a fluid pair's nu is nu + the mean of the two particles' nu_t; a
+  // wall pair keeps the molecular nu (the strain beside a wall is the unresolved boundary
+  // layer's, not the flow's breaking; docs/isph.md "Eddy viscosity").
+  const bool eddy = settings_.isph.smagorinsky_cs > 0 && ph.laminar_factor > 0;
+  const double visc_t = 0.5 * ph.laminar_factor;
+  const double* nu_t = eddy ? nu_t_.data() : nullptr;
+  // solver.ppe_negative_pressure = clamp with extrapolated walls: the walls beside a drop or a
+  // jet hold no tension (clamp_negative_pressure); fill_ is each fluid particle's sum of its
+  // fluid neighbours' V W, from the predictor's pass.
+  const bool film_walls = settings_.isph.clamp_negative && settings_.isph.extrapolated_walls;
 
   sph::with_kernel(ph.kernel, h, [&](const auto& kernel) {
     const double R = kernel.support();
@@ -412,21 +461,33 @@ StepInfo Isph::advance(SimState& st) {
     // particles of each fluid particle; with the air closure also the depth of fluid below
     // each surface particle along its (Marrone) normal.
     const bool air = settings_.isph.surface_air;
-    if (air) depth_.assign(n, 0.0);
+    // With the air closure: the depth of fluid below each surface particle along its normal
+    // and straight down (the sheet test below).
+    const Vec3 up = detail::up_direction(g);
+    if (air) {
+      depth_.assign(n, 0.0);
+      depth_down_.assign(n, 0.0);
+    }
+    if (film_walls) fill_.assign(n, 0.0);
     spatial::for_each_neighbour(
         grid, std::span<const Vec3>(ps.position), R,
         [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
           if (kind[a] != Kind::Fluid || !(r2 > 0)) return;
           if (kind[b] == Kind::Wall)
             detail::remember_wall(wall_slot_.data(), wall_d2_.data(), ps.normal.data(), a, b, r2);
+          if (film_walls && kind[b] == Kind::Fluid)
+            fill_[a] += m[b] / rho0 * kernel.W(std::sqrt(r2));
           if (air && kind[b] == Kind::Fluid && surface_[a]) {
             const double nn = normal_[a].norm();
             if (nn > 0) depth_[a] = std::max(depth_[a], r_ab.dot(normal_[a]) / nn);
+            depth_down_[a] = std::max(depth_down_[a], r_ab.dot(up));
           }
-          if (visc == 0) return;
+          if (visc == 0 && !eddy) return;
           const double r = std::sqrt(r2);
           const Vec3 gw = (kernel.dW(r) / r) * r_ab;
-          visc_acc_[a] += (visc * (m[b] / rho0) * (u[a] - u[b]).dot(r_ab) / (r2 + eta2)) * gw;
+          const double k =
+              eddy && kind[b] == Kind::Fluid ? visc + visc_t * 0.5 * (nu_t[a] + nu_t[b]) : visc;
+          visc_acc_[a] += (k * (m[b] / rho0) * (u[a] - u[b]).dot(r_ab) / (r2 + eta2)) * gw;
         },
         threads, wet(), spatial::Gather::OfWet);
     for (std::size_t i = 0; i < n; ++i)
@@ -434,6 +495,13 @@ StepInfo Isph::advance(SimState& st) {
                    : kind[i] == Kind::Fluid ? Vec3(u[i] + dt * (g + visc_acc_[i]))
                                             : Vec3(u[i] + dt * g);
     if (dist_) dist_->refresh(u_star_);  // a ghost's viscous sum is partial
+    if (film_walls) {
+      // Water, not a drop or a jet a particle thick (kWaterFill).
+      water_.assign(n, 0);
+      for (std::size_t i = 0; i < n; ++i)
+        water_[i] = kind[i] == Kind::Fluid && fill_[i] >= kWaterFill;
+      if (dist_) dist_->refresh(water_);
+    }
 
     // Pressure Poisson equation (eq. 23), solved from the last pressure.
     sph::PpeParams pp{rho0, dt, g, settings_.isph.extrapolated_walls};
@@ -446,15 +514,30 @@ StepInfo Isph::advance(SimState& st) {
     if (air) {
       if (!(air_c0_ > 0)) air_c0_ = sph::lattice_diagonal(kernel, settings_.dr);
       // Only in a sheet: a surface particle with less fluid than solver.ppe_air_depth below it
-      // (depth_, from the predictor's pass); the surface of deep water keeps its Dirichlet row.
+      // along its normal and straight down (from the predictor's pass); the surface of deep
+      // water keeps its Dirichlet row. Straight down too: at a wall the fluid's normal tilts
+      // away from the wall (0.42 horizontal at the still tank's contact line), and the depth
+      // along it ran into the wall within 2.7 dr.
       const double sheet = settings_.isph.air_depth * settings_.dr;
       air_.assign(n, 0);
       for (std::size_t i = 0; i < n; ++i)
         air_[i] = static_cast<std::uint8_t>(surface_[i] && kind[i] == Kind::Fluid && !buffer(i) &&
-                                            depth_[i] < sheet);
+                                            depth_[i] < sheet && depth_down_[i] < sheet);
       lin.air = air_;
       lin.air_c0 = air_c0_;
       lin.air_dr = settings_.dr;
+    }
+    wall_holds_tension_.clear();
+    if (film_walls) {
+      // Which wall particles see water (clamp_negative_pressure).
+      wall_holds_tension_.assign(n, 0);
+      spatial::for_each_neighbour(
+          grid, std::span<const Vec3>(ps.position), R,
+          [&](std::size_t a, std::size_t b, const Vec3&, double) {
+            if (kind[a] == Kind::Wall && kind[b] == Kind::Fluid && water_[b])
+              wall_holds_tension_[a] = 1;
+          },
+          threads, wet(), spatial::Gather::FromWet);
     }
     guarded([&] { solve_pressure(kernel, st, info, pp, lin); });
     if (has_buffer_)

@@ -197,13 +197,21 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
   is.surface_fraction = cfg.real("solver.free_surface_fraction");
   is.marrone = r.string("solver.free_surface") == "marrone";
   is.clamp_negative = r.string("solver.ppe_negative_pressure") == "clamp";
-  is.surface_air = cfg.string("solver.ppe_surface") == "air";
+  is.surface_air = r.string("solver.ppe_surface") == "air";
   is.air_depth = cfg.real("solver.ppe_air_depth");
   if (is.surface_air && !is.marrone && s.scheme == SchemeName::Isph)
     throw InputError(input_message(file, "solver.ppe_surface",
                                    "`air` needs the surface normals of Marrone's detection",
                                    "set solver.free_surface = \"marrone\", or use "
                                    "ppe_surface = \"dirichlet\""));
+  if (r.string("solver.turbulence") == "smagorinsky") {
+    if (s.scheme != SchemeName::Isph)
+      throw InputError(input_message(file, "solver.turbulence",
+                                     "the Smagorinsky eddy viscosity is an ISPH option (the WCSPH "
+                                     "scheme has no turbulence model)",
+                                     "remove solver.turbulence or set solver.scheme = \"isph\""));
+    is.smagorinsky_cs = r.real("solver.smagorinsky_cs");
+  }
   s.time.cfl = r.real("solver.cfl");
   s.time.dt_min = cfg.real("solver.dt_min");
   s.time.t_end = cfg.real("solver.t_end");
@@ -306,7 +314,11 @@ std::string describe_isph(const Settings& s) {
     << (is.extrapolated_walls ? "extrapolated" : "eq. 23") << ", consistency "
     << (is.hydrostatic_consistency ? "hydrostatic" : "none") << ", negative pressure "
     << (is.clamp_negative ? "clamped" : "kept")
-    << (is.surface_air ? ", surface rows closed by air" : "") << ", shifting "
+    << (is.surface_air ? ", surface rows closed by air" : "")
+    << (is.smagorinsky_cs > 0 ? ", Smagorinsky eddy viscosity (Cs " +
+                                    std::to_string(is.smagorinsky_cs).substr(0, 5) + ")"
+                              : std::string())
+    << ", shifting "
     << (p.shifting ? "on" : "off") << "; BiCGSTAB with "
     << (is.preconditioner == PpeMethod::Jacobi ? "Jacobi" : "BoomerAMG") << " to "
     << is.tolerance << " (at most " << is.max_iterations << " iterations), dt "

@@ -144,3 +144,30 @@ TEST(SolverSettings, CasePointsMoveIntoTheParticlesFrame) {
   }
   EXPECT_TRUE(plane && box && back);
 }
+
+TEST(SolverSettings, IsphOptionsAndTheirRefusals) {
+  const Settings off = from({"solver.scheme=\"isph\""});
+  EXPECT_EQ(off.isph.smagorinsky_cs, 0);  // the recommended preset has no eddy viscosity
+  EXPECT_FALSE(off.isph.surface_air);
+  const Settings on = from({"solver.scheme=\"isph\"", "solver.turbulence=\"smagorinsky\"",
+                            "solver.ppe_surface=\"air\""});
+  EXPECT_EQ(on.isph.smagorinsky_cs, 0.12);  // the table default
+  EXPECT_TRUE(on.isph.surface_air);
+  EXPECT_EQ(from({"solver.scheme=\"isph\"", "solver.turbulence=\"smagorinsky\"",
+                  "solver.smagorinsky_cs=0.2"})
+                .isph.smagorinsky_cs,
+            0.2);
+  // The eddy viscosity is an ISPH option; air needs Marrone's normals.
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"solver.turbulence=\"smagorinsky\""},
+        std::vector<std::string>{"solver.scheme=\"isph\"", "solver.ppe_surface=\"air\"",
+                                 "solver.free_surface=\"divergence\""}}) {
+    try {
+      from(bad);
+      ADD_FAILURE() << "accepted " << bad.front();
+    } catch (const InputError& e) {
+      const std::string key = bad.size() == 1 ? "solver.turbulence" : "solver.ppe_surface";
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}

@@ -53,6 +53,8 @@ class Isph final : public Scheme {
 
  private:
   double time_step(const SimState& state, StepInfo& info) const;
+  // nu_t_ and nu_t_max_ from the strain rates of the step's start (solver.turbulence).
+  void eddy_viscosity(const SimState& state);
   spatial::CellGrid& active_grid() { return dist_ ? dist_->grid() : grid_; }
   bool ghost(std::size_t i) const { return dist_ && dist_->is_ghost(i); }
   // Runs a step's guards; across ranks every rank then stops alike (Distribution::agree).
@@ -90,13 +92,22 @@ class Isph final : public Scheme {
   // diagonal (sph/ppe.hpp).
   std::vector<std::uint8_t> air_, dirichlet_rows_;
   double air_c0_ = 0;
-  std::vector<double> depth_;  // m, fluid below each surface particle along its normal
+  // Fluid particles that are water (their fluid neighbours fill a quarter of the support), and
+  // the wall particles that see such water and may hold tension (clamp_negative_pressure).
+  std::vector<std::uint8_t> wall_holds_tension_, water_;
+  // m, fluid below each surface particle along its normal, and straight down (air closure)
+  // fill_: the fluid neighbours' sum V W of each fluid particle (kWaterFill in isph.cpp).
+  std::vector<double> depth_, depth_down_, fill_;
+  // solver.turbulence = smagorinsky: each fluid particle's eddy viscosity (m^2/s) from its
+  // strain rate at the start of the step, and its largest value over the ranks (eq. 25).
+  std::vector<double> nu_t_;
+  double nu_t_max_ = 0;
   std::vector<std::int64_t> parent_, index_of_id_;
   std::vector<std::uint32_t> wall_slot_;
   std::vector<float> wall_d2_;
   std::vector<std::pair<std::size_t, Vec3>> fix_;
   std::vector<std::size_t> keep_, leaving_;
-  std::vector<Eigen::Matrix3d> kgc_;
+  std::vector<Eigen::Matrix3d> kgc_, grad_u_;  // grad_u_: velocity gradients (eddy_viscosity)
   sph::PpeSystem sys_;
   sph::ShiftingWorkspace shift_ws_;
 };

@@ -72,6 +72,9 @@ struct IsphSettings {
   /// support as air at p = 0 on the surface (true), not Dirichlet rows (sph/ppe.hpp).
   bool surface_air = false;
   double air_depth = 3;  ///< dr: air-closed are the surface particles with less fluid below
+  /// Smagorinsky eddy viscosity (Cs dr)^2 |S| added to nu in the predictor's laminar term;
+  /// 0: none (solver.turbulence).
+  double smagorinsky_cs = 0;
   double u_ref = 0;              ///< m/s, U of eq. 25 is max(u_ref, max |u|); 0: sqrt(2 g H)
   double surface_fraction = 0;   ///< free surface below this fraction of the lattice div r; 0: per kernel
   bool marrone = true;           ///< free surface by Marrone et al. 2010 instead of div r
