@@ -359,7 +359,7 @@ void Isph::solve_pressure(const K& kernel, const SimState& st, StepInfo& info,
          "source)";
     throw GuardFailure(o.str(), st.step, 0);
   }
-  if (settings_.isph.clamp_negative) clamp_negative_pressure(ps, pp, blocks);
+  if (settings_.isph.clamp_negative) clamp_negative_pressure(ps, pp, blocks, kernel.support());
   if (!dist_) {
     sph::scatter_pressure(sys_, pp, x_, p_new_);
     return;
@@ -376,7 +376,7 @@ void Isph::solve_pressure(const K& kernel, const SimState& st, StepInfo& info,
 }
 
 void Isph::clamp_negative_pressure(const ParticleSet& ps, const sph::PpeParams& pp,
-                                   const detail::RowBlocks& blocks) {
+                                   const detail::RowBlocks& blocks, double support) {
   // The fluid's rows only: a wall particle above the water line carries the linear extension
   // of the hydrostatic pressure (negative there), which the contact line needs to stay still.
   const std::size_t rows = sys_.particle_of.size();
@@ -403,11 +403,20 @@ void Isph::clamp_negative_pressure(const ParticleSet& ps, const sph::PpeParams& 
   // with the linear extension a drop on a vertical wall hung from the wall particles above it
   // (-600 Pa beside a drop at 0 in the SPHERIC `ci` run, which climbed the x = 0 corner at
   // 1 m/s against gravity and left over the top). Still water's contact line is not touched.
-  if (!wall_holds_tension_.empty())
-    for (std::size_t r = 0; r < rows; ++r) {
-      const std::size_t a = sys_.particle_of[r];
-      if (ps.kind[a] == Kind::Wall && !wall_holds_tension_[a]) x_[r] = std::max(x_[r], 0.0);
-    }
+  // Only the walls left in tension are searched for water (1: in tension, 2: and sees water).
+  if (water_.empty()) return;
+  tension_.assign(ps.size(), 0);
+  for (std::size_t r = 0; r < rows; ++r)
+    if (ps.kind[sys_.particle_of[r]] == Kind::Wall && x_[r] < 0) tension_[sys_.particle_of[r]] = 1;
+  spatial::for_each_neighbour_of(
+      active_grid(), std::span<const Vec3>(ps.position), support,
+      [&](std::size_t i) { return tension_[i] != 0; },
+      [&](std::size_t a, std::size_t b, const Vec3&, double) {
+        if (ps.kind[b] == Kind::Fluid && water_[b]) tension_[a] = 2;
+      },
+      settings_.threads, wet(), spatial::Gather::FromWet);
+  for (std::size_t r = 0; r < rows; ++r)
+    if (tension_[sys_.particle_of[r]] == 1) x_[r] = 0;
 }
 
 StepInfo Isph::advance(SimState& st) {
@@ -451,18 +460,17 @@ StepInfo Isph::advance(SimState& st) {
   const double visc_t = 0.5 * ph.laminar_factor;
   const double* nu_t = eddy ? nu_t_.data() : nullptr;
   // solver.ppe_negative_pressure = clamp with extrapolated walls: the walls beside a drop or a
-  // jet hold no tension (clamp_negative_pressure); fill_ is each fluid particle's sum of its
-  // fluid neighbours' V W, from the predictor's pass.
+  // jet hold no tension (clamp_negative_pressure); water_ from fill_, each fluid particle's sum
+  // of its fluid neighbours' V W in the predictor's pass.
   const bool film_walls = settings_.isph.clamp_negative && settings_.isph.extrapolated_walls;
 
   sph::with_kernel(ph.kernel, h, [&](const auto& kernel) {
     const double R = kernel.support();
     // Predictor (eq. 22): the laminar term and, for the wall constraint, the nearest wall
     // particles of each fluid particle; with the air closure also the depth of fluid below
-    // each surface particle along its (Marrone) normal.
+    // each surface particle along its (Marrone) normal and straight down (the sheet test
+    // below), with the wall clamp each fluid particle's fill.
     const bool air = settings_.isph.surface_air;
-    // With the air closure: the depth of fluid below each surface particle along its normal
-    // and straight down (the sheet test below).
     const Vec3 up = detail::up_direction(g);
     if (air) {
       depth_.assign(n, 0.0);
@@ -475,15 +483,14 @@ StepInfo Isph::advance(SimState& st) {
           if (kind[a] != Kind::Fluid || !(r2 > 0)) return;
           if (kind[b] == Kind::Wall)
             detail::remember_wall(wall_slot_.data(), wall_d2_.data(), ps.normal.data(), a, b, r2);
-          if (film_walls && kind[b] == Kind::Fluid)
-            fill_[a] += m[b] / rho0 * kernel.W(std::sqrt(r2));
+          const double r = std::sqrt(r2);
+          if (film_walls && kind[b] == Kind::Fluid) fill_[a] += m[b] / rho0 * kernel.W(r);
           if (air && kind[b] == Kind::Fluid && surface_[a]) {
             const double nn = normal_[a].norm();
             if (nn > 0) depth_[a] = std::max(depth_[a], r_ab.dot(normal_[a]) / nn);
             depth_down_[a] = std::max(depth_down_[a], r_ab.dot(up));
           }
           if (visc == 0 && !eddy) return;
-          const double r = std::sqrt(r2);
           const Vec3 gw = (kernel.dW(r) / r) * r_ab;
           const double k =
               eddy && kind[b] == Kind::Fluid ? visc + visc_t * 0.5 * (nu_t[a] + nu_t[b]) : visc;
@@ -495,6 +502,7 @@ StepInfo Isph::advance(SimState& st) {
                    : kind[i] == Kind::Fluid ? Vec3(u[i] + dt * (g + visc_acc_[i]))
                                             : Vec3(u[i] + dt * g);
     if (dist_) dist_->refresh(u_star_);  // a ghost's viscous sum is partial
+    water_.clear();  // empty: no wall clamp (clamp_negative_pressure)
     if (film_walls) {
       // Water, not a drop or a jet a particle thick (kWaterFill).
       water_.assign(n, 0);
@@ -526,18 +534,6 @@ StepInfo Isph::advance(SimState& st) {
       lin.air = air_;
       lin.air_c0 = air_c0_;
       lin.air_dr = settings_.dr;
-    }
-    wall_holds_tension_.clear();
-    if (film_walls) {
-      // Which wall particles see water (clamp_negative_pressure).
-      wall_holds_tension_.assign(n, 0);
-      spatial::for_each_neighbour(
-          grid, std::span<const Vec3>(ps.position), R,
-          [&](std::size_t a, std::size_t b, const Vec3&, double) {
-            if (kind[a] == Kind::Wall && kind[b] == Kind::Fluid && water_[b])
-              wall_holds_tension_[a] = 1;
-          },
-          threads, wet(), spatial::Gather::FromWet);
     }
     guarded([&] { solve_pressure(kernel, st, info, pp, lin); });
     if (has_buffer_)

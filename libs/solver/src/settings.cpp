@@ -314,12 +314,9 @@ std::string describe_isph(const Settings& s) {
     << (is.extrapolated_walls ? "extrapolated" : "eq. 23") << ", consistency "
     << (is.hydrostatic_consistency ? "hydrostatic" : "none") << ", negative pressure "
     << (is.clamp_negative ? "clamped" : "kept")
-    << (is.surface_air ? ", surface rows closed by air" : "")
-    << (is.smagorinsky_cs > 0 ? ", Smagorinsky eddy viscosity (Cs " +
-                                    std::to_string(is.smagorinsky_cs).substr(0, 5) + ")"
-                              : std::string())
-    << ", shifting "
-    << (p.shifting ? "on" : "off") << "; BiCGSTAB with "
+    << (is.surface_air ? ", surface rows closed by air" : "");
+  if (is.smagorinsky_cs > 0) o << ", Smagorinsky eddy viscosity (Cs " << is.smagorinsky_cs << ")";
+  o << ", shifting " << (p.shifting ? "on" : "off") << "; BiCGSTAB with "
     << (is.preconditioner == PpeMethod::Jacobi ? "Jacobi" : "BoomerAMG") << " to "
     << is.tolerance << " (at most " << is.max_iterations << " iterations), dt "
     << (s.time.dt_fixed > 0 ? std::to_string(s.time.dt_fixed) + " s fixed" : "eq. 25 every step")

@@ -57,6 +57,24 @@ ParticleSet block(int n0, int n1, int n2, double dr) {
   return ps;
 }
 
+// The system solved to a relative residual of 1e-12 on this rank and scattered to every
+// particle (sph::scatter_pressure); converged: whether BiCGSTAB got there.
+struct SolvedPressure {
+  bool converged = false;
+  std::vector<double> p;
+};
+SolvedPressure solve_to_1e12(const sph::PpeSystem& sys, const sph::PpeParams& pp, std::size_t n) {
+  solver::PpeSolverSettings ss;
+  ss.tolerance = 1e-12;
+  solver::PpeSolver solver(ss, MPI_COMM_SELF);
+  std::vector<double> x(sys.b.size(), 0.0);
+  SolvedPressure out;
+  out.converged = solver.solve(sys.A, sys.b, x).converged;
+  out.p.resize(n);
+  sph::scatter_pressure(sys, pp, x, out.p);
+  return out;
+}
+
 struct Lattice {
   std::unique_ptr<spatial::CellGrid> grid;
   ParticleSet ps;
@@ -207,13 +225,8 @@ TEST(IsphProjection, HydrostaticConsistencyMakesStillWaterExact) {
       lin.dirichlet = value;
     }
     sph::assemble_ppe(kernel, *lat.grid, ps, pp, u_star, known, parent, sys, 0, lin);
-    solver::PpeSolverSettings ss;
-    ss.tolerance = 1e-12;
-    solver::PpeSolver solver(ss, MPI_COMM_SELF);
-    std::vector<double> x(sys.b.size(), 0.0);
-    ASSERT_TRUE(solver.solve(sys.A, sys.b, x).converged);
-    std::vector<double> p(n);
-    sph::scatter_pressure(sys, pp, x, p);
+    const auto [converged, p] = solve_to_1e12(sys, pp, n);
+    ASSERT_TRUE(converged);
     double worst = 0;
     for (std::size_t i = 0; i < n; ++i)
       if (!known[i]) worst = std::max(worst, std::abs(p[i] - kRho0 * g * (H - ps.position[i].z())));
@@ -329,13 +342,8 @@ TEST(IsphProjection, AirClosedSurfaceRowsKeepStillWaterExact) {
   lin.air_dr = dr;
   sph::assemble_ppe(kernel, *lat.grid, ps, pp, u_star, known, parent, sys, 0, lin);
   EXPECT_EQ(sys.dirichlet, n - sys.unknowns);
-  solver::PpeSolverSettings ss;
-  ss.tolerance = 1e-12;
-  solver::PpeSolver solver(ss, MPI_COMM_SELF);
-  std::vector<double> x(sys.b.size(), 0.0);
-  ASSERT_TRUE(solver.solve(sys.A, sys.b, x).converged);
-  std::vector<double> p(n);
-  sph::scatter_pressure(sys, pp, x, p);
+  const auto [converged, p] = solve_to_1e12(sys, pp, n);
+  ASSERT_TRUE(converged);
   double worst = 0, top = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (known[i]) continue;
@@ -364,8 +372,6 @@ TEST(IsphProjection, AirClosedSheetCarriesPressureWhereDirichletCannot) {
   std::vector<std::uint8_t> surface(n, 1), none(n, 0);
   std::vector<std::int64_t> parent(n, -1);
   sph::PpeParams pp{kRho0, dt, Vec3::Zero(), false};
-  solver::PpeSolverSettings ss;
-  ss.tolerance = 1e-12;
   for (const bool with_air : {false, true}) {
     sph::PpeSystem sys;
     sph::PpeConsistency lin;
@@ -376,11 +382,8 @@ TEST(IsphProjection, AirClosedSheetCarriesPressureWhereDirichletCannot) {
     }
     sph::assemble_ppe(kernel, *lat.grid, ps, pp, u_star, with_air ? none : surface, parent, sys,
                       0, lin);
-    solver::PpeSolver solver(ss, MPI_COMM_SELF);
-    std::vector<double> x(sys.b.size(), 0.0);
-    ASSERT_TRUE(solver.solve(sys.A, sys.b, x).converged);
-    std::vector<double> p(n);
-    sph::scatter_pressure(sys, pp, x, p);
+    const auto [converged, p] = solve_to_1e12(sys, pp, n);
+    ASSERT_TRUE(converged);
     double centre = 0, edge = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3& r = ps.position[i];

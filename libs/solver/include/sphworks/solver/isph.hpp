@@ -69,9 +69,10 @@ class Isph final : public Scheme {
   void solve_pressure(const K& kernel, const SimState& state, StepInfo& info,
                       const sph::PpeParams& pp, const sph::PpeConsistency& lin);
   // solver.ppe_negative_pressure = clamp: the fluid's rows of x_ at 0 and more, the wet wall
-  // rows extrapolated again from them (isph.cpp).
+  // rows extrapolated again from them, and those that see no water within `support` at 0 and
+  // more too (isph.cpp).
   void clamp_negative_pressure(const ParticleSet& ps, const sph::PpeParams& pp,
-                               const detail::RowBlocks& blocks);
+                               const detail::RowBlocks& blocks, double support);
 
   Settings settings_;
   Distribution* dist_ = nullptr;
@@ -92,9 +93,10 @@ class Isph final : public Scheme {
   // diagonal (sph/ppe.hpp).
   std::vector<std::uint8_t> air_, dirichlet_rows_;
   double air_c0_ = 0;
-  // Fluid particles that are water (their fluid neighbours fill a quarter of the support), and
-  // the wall particles that see such water and may hold tension (clamp_negative_pressure).
-  std::vector<std::uint8_t> wall_holds_tension_, water_;
+  // Fluid particles that are water (their fluid neighbours fill a quarter of the support; empty:
+  // no wall clamp), and the walls in tension after the extrapolation, 2 where they see water
+  // (clamp_negative_pressure).
+  std::vector<std::uint8_t> water_, tension_;
   // m, fluid below each surface particle along its normal, and straight down (air closure)
   // fill_: the fluid neighbours' sum V W of each fluid particle (kWaterFill in isph.cpp).
   std::vector<double> depth_, depth_down_, fill_;
