@@ -11,9 +11,13 @@
 // plane-integrated kernel profile, the missing part is delta F(0) + delta^2/2 F'(0) + O(delta^3).
 // Adding delta (per unit area) to the wall particle at 0 cancels the first term; moving
 // delta^2/(2D) from layer 1 (at -D) to the wall cancels the second, since
-// b F(0) - b F(-D) ~ b D F'(0). At g = dr/2 nothing changes.
+// b F(0) - b F(-D) ~ b D F'(0). At g = dr/2 nothing changes. Where two such faces meet at a
+// right angle their slabs miss (convex) or double (concave) a delta_1 x delta_2 rectangle of the
+// cross-section: compensate_edges adds it to the edge rows.
 #include "sphworks/core/error.hpp"
 #include "sphworks/geometry/wall_sampling.hpp"
+
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <array>
@@ -86,11 +90,111 @@ class FluidCells {
   std::unordered_map<std::uint64_t, std::pair<std::size_t, std::size_t>> ranges_;
 };
 
+// q and its images across the periodic faces it is within `reach` of (up to 8 with three
+// periodic axes).
+std::vector<Vec3> periodic_images(const Vec3& q, double reach, const std::vector<int>& periodic,
+                                  const WallOptions& options) {
+  std::vector<Vec3> images{q};
+  for (int a : periodic) {
+    const double L = options.domain_max[a] - options.domain_min[a];
+    const std::size_t m = images.size();
+    for (std::size_t k = 0; k < m; ++k) {
+      if (q[a] - options.domain_min[a] < reach) images.push_back(images[k] + L * Vec3::Unit(a));
+      if (options.domain_max[a] - q[a] < reach) images.push_back(images[k] - L * Vec3::Unit(a));
+    }
+  }
+  return images;
+}
+
+// The two face slabs of a right-angle edge leave out (convex) or count twice (concave) the
+// rectangle delta_1 x delta_2 of the edge's cross-section where they would meet: with the
+// fluid's cells starting at delta_i off each face, inclusion-exclusion leaves
+// +delta_1 delta_2 per unit length of a convex edge and -delta_1 delta_2 of a concave one after
+// both faces' slabs are added. The two edge rows share it by inverse distance from the
+// rectangle's centre, each over the edge length its particle stands for (half the spacing to
+// its row neighbours on either side). Only perpendicular pairs of one body; where either face
+// is on the lattice (delta = 0) nothing changes.
+template <class MinImage>
+void compensate_edges(ParticleSet& walls, const std::vector<double>& slab,
+                      const std::vector<double>& slab_area, double dr, const MinImage& min_image,
+                      const std::vector<int>& periodic, const WallOptions& options, GapReport& rep) {
+  const double reach = 1.5 * dr, row = dr;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  ParticleSet edge_rows;  // the compensated wall particles, searched by position
+  std::vector<std::size_t> index;
+  for (std::size_t i = 0; i < walls.size(); ++i)
+    if (slab[i] != 0) {
+      const std::size_t n = edge_rows.size();
+      edge_rows.resize(n + 1);
+      edge_rows.position[n] = walls.position[i];
+      index.push_back(i);
+      lo = lo.cwiseMin(walls.position[i]), hi = hi.cwiseMax(walls.position[i]);
+    }
+  if (index.empty()) return;
+  lo -= Vec3::Constant(reach), hi += Vec3::Constant(reach);
+  for (int a : periodic) lo[a] = -std::numeric_limits<double>::infinity(), hi[a] = -lo[a];
+  const FluidCells cells(edge_rows, reach, lo, hi);
+  std::vector<double> add(walls.size(), 0.0);
+  for (std::size_t w : index) {
+    const Vec3 q = walls.position[w], n = walls.normal[w];
+    const std::vector<Vec3> images = periodic_images(q, reach, periodic, options);
+    double best = reach, sign = 0, partner = 0, share = 0.5;
+    Vec3 edge = Vec3::Zero();  // the edge's direction, n x m of the partner found
+    for (const Vec3& qi : images)
+      cells.around(qi, reach, [&](std::uint32_t e) {
+        const std::size_t v = index[e];
+        if (v == w || walls.body[v] != walls.body[w]) return;
+        const Vec3& m = walls.normal[v];
+        if (std::abs(n.dot(m)) > 0.05) return;  // not a right angle
+        const Vec3 d = min_image(walls.position[v] - q);
+        const double dist = d.norm();
+        if (dist >= best) return;
+        // a_w = d.m: w's distance from v's plane, a_v = d.n: v's from w's (signed); the signs
+        // tell convex (each behind the other's plane) from concave (each in front). Both must be
+        // the row nearest the edge: less than a spacing from the other face's plane.
+        const double aw = d.dot(m), av = d.dot(n);
+        if (std::abs(aw) >= row || std::abs(av) >= row || aw == 0 || av == 0) return;
+        if ((aw > 0) != (av < 0)) return;  // one in front, one behind: not an edge pair
+        best = dist, sign = av < 0 ? 1.0 : -1.0, partner = slab[v], edge = n.cross(m).normalized();
+        // The rectangle's centre is delta_w/2 and delta_v/2 off the two planes at the edge:
+        // each row's share falls with its distance from it (inverse-distance weights).
+        const double dw = std::hypot(std::abs(aw) + 0.5 * slab[v], 0.5 * slab[w]);
+        const double dv = std::hypot(std::abs(av) + 0.5 * slab[w], 0.5 * slab[v]);
+        share = dv / (dw + dv);
+      });
+    if (sign == 0) continue;
+    // The edge length w stands for: half the distances to its row neighbours on either side
+    // along the edge (same face, same distance from the edge), one of them at a row's end.
+    double ahead = reach, behind = reach;
+    for (const Vec3& qi : images)
+      cells.around(qi, reach, [&](std::uint32_t e) {
+        const std::size_t u = index[e];
+        if (u == w || walls.body[u] != walls.body[w] || walls.normal[u].dot(n) < 0.999) return;
+        const Vec3 d = min_image(walls.position[u] - q);
+        if (std::abs(d.dot(n)) > 1e-6 * dr) return;               // another plane
+        const double along = d.dot(edge);
+        if ((d - along * edge).norm() > 0.25 * dr) return;         // another row
+        if (along > 0) ahead = std::min(ahead, along);
+        if (along < 0) behind = std::min(behind, -along);
+      });
+    const bool a = ahead < reach, b = behind < reach;
+    const double length = a && b ? 0.5 * (ahead + behind) : a ? ahead : b ? behind : std::sqrt(slab_area[w]);
+    add[w] = sign * share * slab[w] * partner * length;
+  }
+  for (std::size_t w : index)
+    if (add[w] != 0) {
+      const double v0 = walls.volume[w];
+      walls.volume[w] = std::max(0.0, v0 + add[w]);
+      rep.volume_added += walls.volume[w] - v0;
+      ++rep.edge_rows;
+    }
+}
+
 }  // namespace
 
 GapReport compensate_fluid_gap(ParticleSet& walls, const ParticleSet& fluid,
                                const std::vector<WallBodySpec>& specs, const WallOptions& options,
-                               const GapOptions& gap) {
+                               const GapOptions& gap, const std::vector<double>& wall_area) {
   GapReport rep;
   const double dr = options.dr;
   if (!gap.enabled || walls.empty() || fluid.empty()) return rep;
@@ -154,6 +258,9 @@ GapReport compensate_fluid_gap(ParticleSet& walls, const ParticleSet& fluid,
 
   rep.gap_min_dr = std::numeric_limits<double>::infinity();
   rep.gap_max_dr = 0;
+  // Per wall particle, for the edge pass below: its slab thickness delta (0 where unchanged)
+  // and its area.
+  std::vector<double> slab(walls.size(), 0.0), slab_area(walls.size(), 0.0);
   for (std::size_t w = 0; w < walls.size(); ++w) {
     if (walls.kind[w] != Kind::Wall) continue;
     ++rep.walls;
@@ -165,16 +272,7 @@ GapReport compensate_fluid_gap(ParticleSet& walls, const ParticleSet& fluid,
     }
     const Vec3 q = walls.position[w], n = walls.normal[w];
     double g = std::numeric_limits<double>::infinity();
-    // Images of q across the periodic faces it is near (up to 8 with three periodic axes).
-    std::vector<Vec3> images{q};
-    for (int a : periodic) {
-      const double L = options.domain_max[a] - options.domain_min[a];
-      const std::size_t m = images.size();
-      for (std::size_t k = 0; k < m; ++k) {
-        if (q[a] - options.domain_min[a] < reach) images.push_back(images[k] + L * Vec3::Unit(a));
-        if (options.domain_max[a] - q[a] < reach) images.push_back(images[k] - L * Vec3::Unit(a));
-      }
-    }
+    const std::vector<Vec3> images = periodic_images(q, reach, periodic, options);
     for (const Vec3& qi : images)
       cells.around(qi, reach, [&](std::uint32_t f) {
         const Vec3 d = fluid.position[f] - qi;
@@ -198,8 +296,12 @@ GapReport compensate_fluid_gap(ParticleSet& walls, const ParticleSet& fluid,
     const WallBodySpec& spec = specs[s->second];
     const double D = spacing(spec);
     const LayerFractions f = layer_fractions(options.volume_rule, dr, D, spec.layers);
-    const double A = f.wall > 0 ? std::min(area[w], walls.volume[w] / (D * f.wall)) : area[w];
+    const std::size_t id = static_cast<std::size_t>(walls.id[w]);
+    const double A = id < wall_area.size() && wall_area[id] > 0 ? wall_area[id]
+                     : f.wall > 0 ? std::min(area[w], walls.volume[w] / (D * f.wall))
+                                  : area[w];
     if (!std::isfinite(A)) continue;  // no layers and no wall fraction: area unknown
+    slab[w] = delta, slab_area[w] = A;
     const double merged = walls.volume[w] - A * D * f.wall;  // volume merged into it, kept as is
     const std::size_t child = first_child[w];
     double shift = gap.second_order && child != SIZE_MAX ? delta * delta / (2 * D * D) : 0.0;
@@ -221,6 +323,7 @@ GapReport compensate_fluid_gap(ParticleSet& walls, const ParticleSet& fluid,
     }
     ++rep.compensated;
   }
+  if (gap.edges) compensate_edges(walls, slab, slab_area, dr, min_image, periodic, options, rep);
   if (!std::isfinite(rep.gap_min_dr)) rep.gap_min_dr = 0;
   return rep;
 }

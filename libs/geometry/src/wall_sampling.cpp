@@ -484,6 +484,7 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
   for (const auto& p : fills) kept_f.push_back(&p);
   out.resize(static_cast<std::size_t>(next) + kept_f.size());
   report.wall_border_distance.resize(static_cast<std::size_t>(next));
+  report.wall_area.assign(static_cast<std::size_t>(next), 0.0);
   for (std::size_t i = 0; i < walls.size(); ++i) {
     if (wall_id[i] < 0) continue;
     const auto o = static_cast<std::size_t>(wall_id[i]);
@@ -496,6 +497,7 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
     out.normal[o] = walls[i].normal;
     out.volume[o] = walls[i].volume;
     report.wall_border_distance[o] = walls[i].border;
+    report.wall_area[o] = walls[i].area;
     ++report.bodies[walls[i].spec].wall;
   }
   for (std::size_t q = 0; q < kept_f.size(); ++q) {

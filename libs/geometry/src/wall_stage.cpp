@@ -155,10 +155,12 @@ WallStageResult make_walls(const WallStageInput& in, Log& log) {
   p = generate_walls(in.surfaces, in.specs, in.options, r.report, &log);
   if (in.fluid) {
     // The fluid's gap next to surfaces off its lattice goes into the wall volumes (docs/walls.md).
-    const GapReport gap = compensate_fluid_gap(p, in.fluid->particles, in.specs, in.options);
+    const GapReport gap = compensate_fluid_gap(p, in.fluid->particles, in.specs, in.options, {},
+                                                 r.report.wall_area);
     log.info("walls: fluid gap compensated on ", gap.compensated, " of ", gap.walls,
              " wall particles (", gap.on_lattice, " on the lattice, ", gap.no_fluid,
-             " without fluid nearby, ", gap.clamped, " clamped), first fluid node ", gap.gap_min_dr,
+             " without fluid nearby, ", gap.clamped, " clamped, ", gap.edge_rows,
+             " edge rows), first fluid node ", gap.gap_min_dr,
              "..", gap.gap_max_dr, " dr from the wall");
   }
 

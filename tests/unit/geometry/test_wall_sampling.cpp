@@ -7,6 +7,8 @@
 #include "sphworks/sph/kernels.hpp"
 #include "surface_bodies.hpp"
 
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/Sparse>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -266,29 +268,33 @@ struct Preset {
 const std::vector<Preset> kPresets{{sph::KernelName::Quartic, 1.5, true},
                                    {sph::KernelName::Cubic, 1.0, false},
                                    {sph::KernelName::Cubic, 1.732, true},
+                                   {sph::KernelName::Wendland, 1.5, false},
                                    {sph::KernelName::Wendland, 2.0, true}};
 
 // Sum_b V_b W(x - r_b) at each point, for each preset; prints and checks min/max.
 // With assert_band false the values are only printed (measured, recorded in docs/walls.md).
 void check_completeness(const std::vector<Vec3>& pos, const std::vector<double>& vol,
                         const std::vector<Vec3>& points, double dr, double period, const char* what,
-                        bool assert_band, double lo = 0.97, double hi = 1.03) {
+                        bool assert_band, double lo = 0.97, double hi = 1.03, bool every_kernel = false) {
   Bins bins(pos, 3.75 * dr, period);
   for (const auto& p : kPresets) {
     sph::with_kernel(p.k, p.alpha * dr, [&](const auto& k) {
       double mn = 1e9, mx = 0;
+      std::size_t out = 0;
       Vec3 at_min = Vec3::Zero(), at_max = Vec3::Zero();
       for (const auto& x : points) {
         double s = 0;
         bins.around(x, k.support(), [&](std::size_t id, double d) { s += vol[id] * k.W(d); });
+        out += s < 0.97 || s > 1.03;
         if (s < mn) mn = s, at_min = x;
         if (s > mx) mx = s, at_max = x;
       }
       std::printf("  min at (%.4f %.4f %.4f), max at (%.4f %.4f %.4f)\n", at_min.x(), at_min.y(),
                   at_min.z(), at_max.x(), at_max.y(), at_max.z());
-      std::printf("completeness %s %s alpha=%.3f: min %.4f max %.4f (%zu points)\n", what,
-                  std::string(sph::kernel_name(p.k)).c_str(), p.alpha, mn, mx, points.size());
-      if (assert_band && p.band_met) {
+      std::printf("completeness %s %s alpha=%.3f: min %.4f max %.4f (%zu points, %zu outside [0.97, 1.03])\n", what,
+                  std::string(sph::kernel_name(p.k)).c_str(), p.alpha, mn, mx, points.size(), out);
+      const bool cubic_1 = p.k == sph::KernelName::Cubic && p.alpha == 1.0;
+      if (assert_band && (p.band_met || (every_kernel && !cubic_1))) {
         EXPECT_GE(mn, lo) << what << " " << sph::kernel_name(p.k) << " " << p.alpha;
         EXPECT_LE(mx, hi) << what << " " << sph::kernel_name(p.k) << " " << p.alpha;
       }
@@ -413,18 +419,19 @@ TEST(WallSampling, SphericGapCompensation) {
   const auto& [ps0, rep0] = spheric();
   const ParticleSet fluid = spheric_fluid();
   const auto pts = spheric_region_points();
-  // Measured with the default (quartic 1.5, cubic 1.732, Wendland 2): tank off-lattice
-  // 0.977-1.039, box faces 0.932-1.019, box convex edges 0.945-1.011, box corners 0.977-1.006,
-  // box-floor 0.967-1.069 (before: 0.87-1.07, 0.69-1.00, 0.77-1.00, 0.90-1.00, 0.80-1.02).
-  const double lo[kRegions] = {0.97, 0.97, 0.97, 0.97, 0.925, 0.94, 0.97, 0.96};
-  const double hi[kRegions] = {1.03, 1.03, 1.04, 1.045, 1.025, 1.02, 1.01, 1.075};
+  // Measured with the default (quartic 1.5, cubic 1.732, Wendland 2; docs/walls.md): tank
+  // off-lattice 0.978-1.039, box faces 0.946-1.016, box convex edges 0.967-1.017, box corners
+  // 0.983-1.007, box-floor 0.966-1.049 (as generated: 0.87-1.07, 0.70-1.00, 0.77-1.00,
+  // 0.90-1.00, 0.80-1.02).
+  const double lo[kRegions] = {0.97, 0.97, 0.97, 0.97, 0.94, 0.96, 0.975, 0.96};
+  const double hi[kRegions] = {1.03, 1.03, 1.04, 1.045, 1.025, 1.025, 1.01, 1.055};
   for (int variant = 0; variant < 2; ++variant) {
     ParticleSet ps = ps0;
     g::GapOptions go;
     go.second_order = variant == 0;
-    const auto gr = g::compensate_fluid_gap(ps, fluid, spheric_specs(), spheric_options(), go);
-    std::printf("gap (%s order): %zu walls, %zu compensated (%zu clamped), %zu on lattice, %zu no fluid, g %.3f..%.3f dr, net %+.3e m3\n",
-                variant ? "first" : "second", gr.walls, gr.compensated, gr.clamped, gr.on_lattice, gr.no_fluid,
+    const auto gr = g::compensate_fluid_gap(ps, fluid, spheric_specs(), spheric_options(), go, rep0.wall_area);
+    std::printf("gap (%s order): %zu walls, %zu compensated (%zu clamped, %zu edge rows), %zu on lattice, %zu no fluid, g %.3f..%.3f dr, net %+.3e m3\n",
+                variant ? "first" : "second", gr.walls, gr.compensated, gr.clamped, gr.edge_rows, gr.on_lattice, gr.no_fluid,
                 gr.gap_min_dr, gr.gap_max_dr, gr.volume_added);
     // Expected gaps: tank x = 0 at 0.318 dr, the box top at 1.109 dr (its 0.109 dr node dropped).
     EXPECT_NEAR(gr.gap_min_dr, 3.22 / kDr - std::floor(3.22 / kDr - 0.5) - 0.5, 1e-9);
@@ -667,4 +674,71 @@ TEST(WallSampling, DISABLED_PaperResolutionCounts) {
     w += b.wall, f += b.fictitious;
   }
   std::printf("total: %zu wall + %zu fictitious (paper: 38142 + 113592)\n", w, f);
+}
+
+
+// Not the product (docs/walls.md "Not done yet"): what a least-squares calibration of the wall
+// and fictitious volumes against the four preset kernels together would give. Samples on a
+// dr/2 grid in the fluid within 4 dr of a wall (at least 0.25 dr off), unknowns the relative
+// volume change of every wall and fictitious particle, Tikhonov weight 1e-2; measured on
+// the test's own random points. ~20 s, 1.4 GB.
+TEST(WallSampling, DISABLED_LeastSquaresVolumesReachTheBandForThePresetKernels) {
+  const auto& [ps0, rep0] = spheric();
+  const ParticleSet fluid = spheric_fluid();
+  ParticleSet ps = ps0;
+  g::compensate_fluid_gap(ps, fluid, spheric_specs(), spheric_options(), {}, rep0.wall_area);
+  const double lambda = 1e-2, spacing = 0.5 * kDr, c = 0.25 * kDr, S = 4 * kDr;
+  std::vector<Vec3> samples;
+  for (double x = spacing / 2; x < 3.22; x += spacing)
+    for (double y = spacing / 2; y < 1; y += spacing)
+      for (double z = spacing / 2; z < 0.6; z += spacing) {
+        const Vec3 p(x, y, z);
+        const double d = std::min({x, 3.22 - x, y, 1 - y, z, box_distance(p, kBoxLo, kBoxHi)});
+        if (d >= c && d <= S) samples.push_back(p);
+      }
+  std::vector<Vec3> pos;
+  std::vector<double> vol;
+  append_set(pos, vol, ps);
+  const std::size_t nsolid = pos.size();
+  append_set(pos, vol, fluid);
+  Bins bins(pos, S);
+  const std::vector<std::pair<sph::KernelName, double>> ks{{sph::KernelName::Quartic, 1.5},
+                                                           {sph::KernelName::Cubic, 1.732},
+                                                           {sph::KernelName::Wendland, 1.5},
+                                                           {sph::KernelName::Wendland, 2.0}};
+  std::vector<Eigen::Triplet<double>> trip;
+  std::vector<double> rhs;
+  for (const auto& [kn, al] : ks)
+    sph::with_kernel(kn, al * kDr, [&](const auto& k) {
+      for (const auto& x : samples) {
+        double s = 0;
+        const std::size_t row = rhs.size();
+        bins.around(x, k.support(), [&](std::size_t id, double d) {
+          const double w = vol[id] * k.W(d);
+          s += w;
+          if (id < nsolid) trip.emplace_back(row, id, w);
+        });
+        rhs.push_back(1 - s);
+      }
+    });
+  const std::size_t rows = rhs.size();
+  for (std::size_t b = 0; b < nsolid; ++b) trip.emplace_back(rows + b, b, std::sqrt(lambda)), rhs.push_back(0);
+  Eigen::SparseMatrix<double> A(static_cast<Eigen::Index>(rhs.size()), static_cast<Eigen::Index>(nsolid));
+  A.setFromTriplets(trip.begin(), trip.end());
+  const Eigen::VectorXd r = Eigen::Map<Eigen::VectorXd>(rhs.data(), static_cast<Eigen::Index>(rhs.size()));
+  Eigen::LeastSquaresConjugateGradient<Eigen::SparseMatrix<double>> lscg;
+  lscg.setTolerance(1e-8);
+  lscg.compute(A);
+  const Eigen::VectorXd x = lscg.solve(r);
+  std::printf("least squares: %zu samples, %zu unknowns, %ld iterations; relative volume change %.3f..%.3f\n",
+              samples.size(), nsolid, static_cast<long>(lscg.iterations()), x.minCoeff(), x.maxCoeff());
+  EXPECT_GT(x.minCoeff(), -0.9);  // every volume stays positive
+  for (std::size_t b = 0; b < nsolid; ++b) ps.volume[b] *= 1 + x[static_cast<Eigen::Index>(b)];
+  std::vector<Vec3> pos2;
+  std::vector<double> vol2;
+  append_set(pos2, vol2, ps);
+  append_set(pos2, vol2, fluid);
+  const auto pts = spheric_region_points();
+  for (int reg = 0; reg < kRegions; ++reg)
+    check_completeness(pos2, vol2, pts[reg], kDr, 0, kRegionNames[reg], true, 0.97, 1.03, true);
 }

@@ -88,6 +88,9 @@ struct WallReport {
   /// Per wall particle (index = id): in-plane distance to the border of its planar patch (m);
   /// +infinity for particles of curved regions. "Edge particles" are those within ~dr.
   std::vector<double> wall_border_distance;
+  /// Per wall particle (index = id): the surface area it was sampled for (m^2), before any
+  /// merged volume was added to it; 0 for particles of a lattice-layout body.
+  std::vector<double> wall_area;
   std::size_t merged_total = 0;
 };
 
@@ -120,6 +123,10 @@ struct GapOptions {
   double max_gap_dr = 2.0;      ///< no fluid nearer along the normal: the particle is left alone
   double max_fraction = 2.0;    ///< new wall fraction clamped to [0, max_fraction]
   bool second_order = true;
+  /// The cross term of right-angle edges between two compensated faces (the rectangle
+  /// delta_1 x delta_2 the faces' slabs leave out at a convex edge, or count twice at a
+  /// concave one) added to the two edge rows.
+  bool edges = true;
 };
 
 struct GapReport {
@@ -130,13 +137,17 @@ struct GapReport {
   std::size_t clamped = 0;        ///< of those, fraction clamped
   double gap_min_dr = 0, gap_max_dr = 0;  ///< g / dr over the particles with fluid nearby
   double volume_added = 0;        ///< m^3, net over wall + layer-1 particles
+  std::size_t edge_rows = 0;      ///< wall particles given an edge cross term
 };
 
 /// Adjusts the volumes of the Wall particles (and of their layer-1 children) of `walls`, the
 /// output of generate_walls with the same specs and options, against the fluid particles of
 /// `fluid` (same local origin; minimum image on options.periodic_axes). Reads the fluid only.
+/// `wall_area`: generate_walls' WallReport::wall_area (per wall id, before ids are shifted);
+/// without it each particle's area is estimated from its own and its children's volumes.
 GapReport compensate_fluid_gap(ParticleSet& walls, const ParticleSet& fluid,
                                const std::vector<WallBodySpec>& specs, const WallOptions& options,
-                               const GapOptions& gap = {});
+                               const GapOptions& gap = {},
+                               const std::vector<double>& wall_area = {});
 
 }  // namespace sphworks::geometry
