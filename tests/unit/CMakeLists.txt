@@ -31,7 +31,7 @@ sphworks_test(test_geometry_fill
 sphworks_test(test_sph_kernels SOURCES sph/test_kernels.cpp LIBS sphworks::sph)
 
 # --- geometry: walls ---
-sphworks_test(test_geometry_walls SOURCES geometry/test_wall_sampling.cpp
+sphworks_test(test_geometry_walls SOURCES geometry/test_wall_sampling.cpp geometry/test_wall_completeness.cpp
   LIBS sphworks::geometry sphworks::sph)
 sphworks_test(test_geometry_walls_lattice SOURCES geometry/test_wall_lattice.cpp
   LIBS sphworks::geometry sphworks::sph)

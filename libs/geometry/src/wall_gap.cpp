@@ -30,15 +30,15 @@ namespace sphworks::geometry {
 
 namespace {
 
-/// Fluid particles binned in cubes of side `cell` (counting sort by packed cell key); only
-/// those inside `lo`..`hi` are kept (the walls' bounding box grown by the search reach).
-class FluidCells {
+/// Particles binned in cubes of side `cell` (counting sort by packed cell key); only
+/// those inside `lo`..`hi` are kept (e.g. the walls' bounding box grown by the search reach).
+class ParticleCells {
  public:
-  FluidCells(const ParticleSet& fluid, double cell, const Vec3& lo, const Vec3& hi)
+  ParticleCells(const ParticleSet& ps, double cell, const Vec3& lo, const Vec3& hi)
       : cell_(cell) {
     std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
-    for (std::size_t f = 0; f < fluid.size(); ++f) {
-      const Vec3& p = fluid.position[f];
+    for (std::size_t f = 0; f < ps.size(); ++f) {
+      const Vec3& p = ps.position[f];
       if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
       keyed.emplace_back(key(cell_of(p)), static_cast<std::uint32_t>(f));
     }
@@ -52,7 +52,7 @@ class FluidCells {
     }
   }
 
-  /// Calls f(fluid index) for every fluid particle in the cells within `r` of q.
+  /// Calls f(index) for every binned particle in the cells within `r` of q.
   template <class F>
   void around(const Vec3& q, double r, F&& f) const {
     const auto c = cell_of(q);
@@ -119,21 +119,18 @@ void compensate_edges(ParticleSet& walls, const std::vector<double>& slab,
                       const std::vector<double>& slab_area, double dr, const MinImage& min_image,
                       const std::vector<int>& periodic, const WallOptions& options, GapReport& rep) {
   const double reach = 1.5 * dr, row = dr;
+  // The compensated wall particles (slab != 0), searched by position.
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  ParticleSet edge_rows;  // the compensated wall particles, searched by position
   std::vector<std::size_t> index;
   for (std::size_t i = 0; i < walls.size(); ++i)
     if (slab[i] != 0) {
-      const std::size_t n = edge_rows.size();
-      edge_rows.resize(n + 1);
-      edge_rows.position[n] = walls.position[i];
       index.push_back(i);
       lo = lo.cwiseMin(walls.position[i]), hi = hi.cwiseMax(walls.position[i]);
     }
   if (index.empty()) return;
   lo -= Vec3::Constant(reach), hi += Vec3::Constant(reach);
   for (int a : periodic) lo[a] = -std::numeric_limits<double>::infinity(), hi[a] = -lo[a];
-  const FluidCells cells(edge_rows, reach, lo, hi);
+  const ParticleCells cells(walls, reach, lo, hi);
   std::vector<double> add(walls.size(), 0.0);
   for (std::size_t w : index) {
     const Vec3 q = walls.position[w], n = walls.normal[w];
@@ -141,9 +138,8 @@ void compensate_edges(ParticleSet& walls, const std::vector<double>& slab,
     double best = reach, sign = 0, partner = 0, share = 0.5;
     Vec3 edge = Vec3::Zero();  // the edge's direction, n x m of the partner found
     for (const Vec3& qi : images)
-      cells.around(qi, reach, [&](std::uint32_t e) {
-        const std::size_t v = index[e];
-        if (v == w || walls.body[v] != walls.body[w]) return;
+      cells.around(qi, reach, [&](std::uint32_t v) {
+        if (v == w || slab[v] == 0 || walls.body[v] != walls.body[w]) return;
         const Vec3& m = walls.normal[v];
         if (std::abs(n.dot(m)) > 0.05) return;  // not a right angle
         const Vec3 d = min_image(walls.position[v] - q);
@@ -167,9 +163,8 @@ void compensate_edges(ParticleSet& walls, const std::vector<double>& slab,
     // along the edge (same face, same distance from the edge), one of them at a row's end.
     double ahead = reach, behind = reach;
     for (const Vec3& qi : images)
-      cells.around(qi, reach, [&](std::uint32_t e) {
-        const std::size_t u = index[e];
-        if (u == w || walls.body[u] != walls.body[w] || walls.normal[u].dot(n) < 0.999) return;
+      cells.around(qi, reach, [&](std::uint32_t u) {
+        if (u == w || slab[u] == 0 || walls.body[u] != walls.body[w] || walls.normal[u].dot(n) < 0.999) return;
         const Vec3 d = min_image(walls.position[u] - q);
         if (std::abs(d.dot(n)) > 1e-6 * dr) return;               // another plane
         const double along = d.dot(edge);
@@ -215,7 +210,7 @@ GapReport compensate_fluid_gap(ParticleSet& walls, const ParticleSet& fluid,
   if (!(lo.array() <= hi.array()).all()) return rep;  // no wall particles
   lo -= Vec3::Constant(reach), hi += Vec3::Constant(reach);
   for (int a : periodic) lo[a] = -std::numeric_limits<double>::infinity(), hi[a] = -lo[a];
-  const FluidCells cells(fluid, reach, lo, hi);
+  const ParticleCells cells(fluid, reach, lo, hi);
 
   // Per body: layer spacing D, fractions; the layer-1 child of each wall particle (face offset
   // at exactly D behind it), found by parent id.

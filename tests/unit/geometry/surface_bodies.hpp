@@ -28,4 +28,15 @@ inline io::SurfaceBody solid_box(const std::string& name, const Vec3& lo, const 
   return box;
 }
 
+/// A closed box holding the fluid (a channel, a slab of water between two plates): normals
+/// into the water; `closed` left at its default, as the periodic tests make it.
+inline io::SurfaceBody box_fluid_inside(const std::string& name, const Vec3& lo, const Vec3& hi) {
+  io::SurfaceBody body;
+  body.name = name;
+  body.fluid_side = io::FluidSide::Inside;
+  body.mesh = geometry::box_mesh(lo, hi);
+  geometry::flip_winding(body.mesh);
+  return body;
+}
+
 }  // namespace sphworks::test
