@@ -28,6 +28,11 @@ sphworks_test(test_validation_spheric_isph SOURCES test_spheric_ci.cpp
 target_compile_definitions(test_validation_spheric_isph PRIVATE SPHWORKS_SPHERIC_ISPH)
 add_dependencies(test_validation_spheric_isph sph-mesh2particles sph-wall sph-solve sph-post)
 
+# --- ISPH with a quarter of eq. 25's step: the dam break stays bounded (docs/isph.md "Drops at the walls") ---
+sphworks_test(test_validation_isph_small_step SOURCES test_isph_small_step.cpp LIBS sphworks::io
+              LABELS validation TIMEOUT 900)
+add_dependencies(test_validation_isph_small_step sph-mesh2particles sph-wall sph-solve)
+
 # --- ISPH on still water (cases/hydrostatic-tank with solver.scheme = isph) ---
 sphworks_test(test_validation_isph SOURCES test_isph.cpp LIBS sphworks::io
               LABELS validation TIMEOUT 900)

@@ -30,7 +30,8 @@ namespace {
 
 // A fluid particle is water, not a drop or a jet a particle thick, when its fluid neighbours'
 // sum V W reaches this (Wendland at alpha 2 on the lattice: 0.64 under a flat surface, 0.32 in a
-// single layer, 0.09 along a line of particles).
+// single layer, 0.09 along a line of particles). With the wall clamp the walls beside no water
+// hold no tension, and a drop is a Dirichlet row (solve_pressure).
 constexpr double kWaterFill = 0.25;
 
 PpeSolverSettings solver_settings(const Settings& s) {
@@ -315,12 +316,20 @@ void Isph::solve_pressure(const K& kernel, const SimState& st, StepInfo& info,
   // not visited.
   // With the air closure the air-closed surface rows are unknowns; the other surface rows and
   // the inflow buffers stay Dirichlet.
-  if (!lin.air.empty()) {
+  // With the wall clamp a drop (a fluid particle that is not water_) is a Dirichlet row too,
+  // wherever Marrone's test put it: beside a wall its support is full of wall and fictitious
+  // particles, so it is not flagged as surface, and the walls extrapolated from the drop itself
+  // do not anchor its row; its pressure then came out of a nearly singular block at 1/dt scale
+  // (MPa, docs/isph.md "Drops at the walls").
+  const bool drops = !water_.empty();
+  if (!lin.air.empty() || drops) {
     dirichlet_rows_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
-      dirichlet_rows_[i] = static_cast<std::uint8_t>(surface_[i] && !lin.air[i]);
+      dirichlet_rows_[i] = static_cast<std::uint8_t>(
+          (surface_[i] && (lin.air.empty() || !lin.air[i])) ||
+          (drops && ps.kind[i] == Kind::Fluid && !water_[i]));
   }
-  sph::ppe_rows(kernel, grid, ps, lin.air.empty() ? surface_ : dirichlet_rows_, sys_,
+  sph::ppe_rows(kernel, grid, ps, lin.air.empty() && !drops ? surface_ : dirichlet_rows_, sys_,
                 blocks.first(), threads, ghost_flags, pp.extrapolated_walls ? wet() : nullptr);
   if (dist_) {
     // A ghost's row and role are its owner's (a ghost wall's wetness is decided where its
