@@ -17,23 +17,18 @@
 
 namespace fs = std::filesystem;
 using namespace sphworks;
-using sphworks::test::quote;
-using sphworks::test::run;
 
 TEST(IsphSmallerStep, DamBreakStaysBoundedAtAQuarterOfTheStep) {
   const fs::path dir = sphworks::test::scratch_dir();
   const fs::path c = sphworks::test::source_dir() / "cases/spheric-test2/case.toml";
-  const std::string args = " -q " + quote(c) + " --variant ci ";
-  ASSERT_EQ(run(quote(sphworks::test::app("sph-mesh2particles")) + args + "--out-dir " + quote(dir))
-                .exit_code,
-            0);
-  ASSERT_EQ(run(quote(sphworks::test::app("sph-wall")) + args + "--run-dir " + quote(dir)).exit_code,
-            0);
-  const auto solve = run(quote(sphworks::test::app("sph-solve")) + " " + quote(c) +
-                         " --variant ci --run-dir " + quote(dir) +
-                         " --set solver.scheme=isph --set solver.cfl=0.25 --set solver.t_end=0.7"
-                         " --set output.interval=0.05 --set solver.threads=1");
-  ASSERT_EQ(solve.exit_code, 0) << solve.output;
+  using sphworks::test::run_stage;
+  run_stage("sph-mesh2particles", c, "--out-dir", dir, "-q --variant ci");
+  run_stage("sph-wall", c, "--run-dir", dir, "-q --variant ci");
+  const std::string log = run_stage(
+      "sph-solve", c, "--run-dir", dir,
+      "--variant ci --set solver.scheme=isph --set solver.cfl=0.25 --set solver.t_end=0.7 "
+      "--set output.interval=0.05 --set solver.threads=1");
+  ASSERT_FALSE(HasFailure()) << log;
   double fastest = 0, at = 0;
   int snapshots = 0;
   for (const auto& e : fs::directory_iterator(dir / "out")) {
