@@ -16,12 +16,17 @@ namespace sphworks::apps {
 
 struct CommonFlags {
   bool quiet = false;
-  bool version = false;
 };
 
 inline void add_common_flags(CLI::App& app, CommonFlags& f) {
   app.add_flag("--quiet,-q", f.quiet, "print warnings and errors only");
-  app.add_flag("--version", f.version, "print the version and exit");
+  // CLI11's version flag: it answers before the required arguments are checked, so
+  // `sph-run --version` works without a case file.
+  const std::string name = app.get_name();
+  app.set_version_flag(
+      "--version",
+      [name] { return name + " " + std::string(version()) + " (" + std::string(revision()) + ")"; },
+      "print the version and exit");
 }
 
 /// `--record FILE`: after a successful run, the stage writes the case keys it read, with their
@@ -32,20 +37,15 @@ inline void add_record_option(CLI::App& app, std::string& record) {
 }
 
 /// Parses; returns an exit code when the program should stop now (help, version, bad usage).
-inline std::optional<int> parse_command_line(CLI::App& app, const CommonFlags& f, int argc,
+inline std::optional<int> parse_command_line(CLI::App& app, const CommonFlags&, int argc,
                                              char** argv) {
-  const std::string name = app.get_name();
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
+  } catch (const CLI::Success& e) {  // --help, --version
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << name << ": " << e.what() << " (try --help)\n";
+    std::cerr << app.get_name() << ": " << e.what() << " (try --help)\n";
     return kExitInput;
-  }
-  if (f.version) {
-    std::cout << name << " " << version() << " (" << revision() << ")\n";
-    return kExitOk;
   }
   return std::nullopt;
 }

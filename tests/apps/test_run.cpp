@@ -255,3 +255,13 @@ TEST(SphRun, DryRunSaysWhatWouldRunAndRunsNothing) {
   EXPECT_NE(r.output.find("-n 2"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir));
 }
+
+TEST(SphRun, VersionAnswersWithoutACaseFile) {
+  // --version answers before the required case argument is checked.
+  const auto v = run(quote(sphworks::test::app("sph-run")) + " --version");
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_NE(v.output.find("sph-run 0."), std::string::npos) << v.output;
+  const auto h = run(quote(sphworks::test::app("sph-run")) + " --help");
+  EXPECT_EQ(h.exit_code, 0) << h.output;
+  EXPECT_EQ(run(quote(sphworks::test::app("sph-run"))).exit_code, 2);  // no case: bad usage
+}
