@@ -1,5 +1,5 @@
 # Unit tests per module.
-sphworks_test(test_core SOURCES core/test_particle_set.cpp core/test_error.cpp
+sphworks_test(test_core SOURCES core/test_particle_set.cpp core/test_error.cpp core/test_progress.cpp
               LIBS sphworks::core)
 
 # --- io: particle and surface files, VTK writers ---

@@ -1,5 +1,6 @@
 #include "sphworks/core/progress.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 namespace sphworks {
@@ -32,6 +33,21 @@ void Progress::update(std::uint64_t done) {
 void Progress::finish() {
   if (!printed_) return;
   log_.info(what_, ": done in ", format_duration(elapsed()));
+}
+
+void RecentRate::add(double done, double wall) {
+  if (!started_) {
+    started_ = true;
+    // The first report: the mean since the start (from 0 work at 0 s).
+    if (wall > 0) rate_ = done / wall;
+  } else if (wall > last_wall_) {
+    const double span = wall - last_wall_;
+    const double now = (done - last_done_) / span;
+    const double weight = 1.0 - std::exp(-span / memory_);
+    rate_ += weight * (now - rate_);
+  }
+  last_done_ = done;
+  last_wall_ = wall;
 }
 
 }  // namespace sphworks

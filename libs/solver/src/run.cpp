@@ -3,6 +3,7 @@
 
 #include "sphworks/core/error.hpp"
 #include "sphworks/core/log.hpp"
+#include "sphworks/core/progress.hpp"
 #include "sphworks/core/version.hpp"
 #include "sphworks/io/case_file.hpp"
 #include "sphworks/io/checkpoint_file.hpp"
@@ -417,6 +418,7 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
   RunSummary sum;
   const auto t0 = std::chrono::steady_clock::now();
   auto last_progress = t0;
+  RecentRate sim_rate;  // simulated seconds per wall second, for the ETA
   const double t_end = s.time.t_end;
   const double eps_t = 1e-9 * std::max(s.output.interval, 1e-6);
   std::uint64_t particle_steps = 0;
@@ -556,7 +558,8 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
       const double wall = std::chrono::duration<double>(now - t0).count();
       const double rate = particle_steps / wall;
       const double done_frac = st.time / t_end;
-      const double eta = wall / std::max(st.time - time_start, 1e-300) * (t_end - st.time);
+      sim_rate.add(st.time - time_start, wall);
+      const double eta = sim_rate.eta(t_end - st.time);
       std::ostringstream o;
       o.precision(4);
       o << "step " << st.step << ", t = " << st.time << " s of " << t_end << " s ("

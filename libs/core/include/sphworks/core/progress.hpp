@@ -30,4 +30,24 @@ class Progress {
   bool printed_ = false;
 };
 
+/// The rate of long work from its recent progress, for an ETA: an exponential moving average
+/// of the rate between reports, with a time constant of `memory` wall seconds. A solver's mean
+/// rate since the start misleads on long runs: the time step shrinks as the flow speeds up, and
+/// a machine shared for a while leaves its slow hours in the mean (a 6 s dam break showed 4.5 h
+/// where 1.7 h were left).
+class RecentRate {
+ public:
+  explicit RecentRate(double memory = 120.0) : memory_(memory) {}
+  /// `done` (work units so far, non-decreasing) at `wall` seconds since the start.
+  void add(double done, double wall);
+  /// Work units per wall second; 0 until two reports.
+  double rate() const { return rate_; }
+  /// Wall seconds for `remaining` more units at the recent rate; -1 when unknown.
+  double eta(double remaining) const { return rate_ > 0 ? remaining / rate_ : -1.0; }
+
+ private:
+  double memory_, rate_ = 0, last_done_ = 0, last_wall_ = 0;
+  bool started_ = false;
+};
+
 }  // namespace sphworks
