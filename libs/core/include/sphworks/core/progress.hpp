@@ -40,7 +40,8 @@ class RecentRate {
   explicit RecentRate(double memory = 120.0) : memory_(memory) {}
   /// `done` (work units so far, non-decreasing) at `wall` seconds since the start.
   void add(double done, double wall);
-  /// Work units per wall second; 0 until two reports.
+  /// Work units per wall second: the mean since the start after the first report, then the
+  /// moving average; 0 before any report.
   double rate() const { return rate_; }
   /// Wall seconds for `remaining` more units at the recent rate; -1 when unknown.
   double eta(double remaining) const { return rate_ > 0 ? remaining / rate_ : -1.0; }
