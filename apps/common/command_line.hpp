@@ -37,8 +37,7 @@ inline void add_record_option(CLI::App& app, std::string& record) {
 }
 
 /// Parses; returns an exit code when the program should stop now (help, version, bad usage).
-inline std::optional<int> parse_command_line(CLI::App& app, const CommonFlags&, int argc,
-                                             char** argv) {
+inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help, --version

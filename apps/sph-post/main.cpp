@@ -44,7 +44,7 @@ int run(int argc, char** argv) {
       post_app::add_surface(app),
       post_app::add_summary(app),
   };
-  if (const auto done = apps::parse_command_line(app, common, argc, argv)) return *done;
+  if (const auto done = apps::parse_command_line(app, argc, argv)) return *done;
   Log log(std::cerr, common.quiet ? LogLevel::Warn : LogLevel::Info);
   for (const auto& command : commands)
     if (*command.subcommand) {

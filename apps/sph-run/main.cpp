@@ -65,7 +65,7 @@ int run(int argc, char** argv) {
                                            std::string(SPHWORKS_MPIEXEC) + ")");
   apps::CommonFlags common;
   apps::add_common_flags(app, common);
-  if (const auto done = apps::parse_command_line(app, common, argc, argv)) return *done;
+  if (const auto done = apps::parse_command_line(app, argc, argv)) return *done;
   Log log(std::cerr, common.quiet ? LogLevel::Warn : LogLevel::Info);
 
   pipeline::Request base;

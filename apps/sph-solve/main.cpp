@@ -67,7 +67,7 @@ int run(int argc, char** argv) {
   apps::add_record_option(app, record);
   apps::CommonFlags common;
   apps::add_common_flags(app, common);
-  if (const auto done = apps::parse_command_line(app, common, argc, argv)) return *done;
+  if (const auto done = apps::parse_command_line(app, argc, argv)) return *done;
   if (help_case) {
     std::cout << io::case_parameters().help_text();
     return kExitOk;

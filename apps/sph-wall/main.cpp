@@ -57,7 +57,7 @@ int run(int argc, char** argv) {
   apps::add_record_option(app, record);
   apps::CommonFlags common;
   apps::add_common_flags(app, common);
-  if (const auto done = apps::parse_command_line(app, common, argc, argv)) return *done;
+  if (const auto done = apps::parse_command_line(app, argc, argv)) return *done;
   Log log(std::cerr, common.quiet ? LogLevel::Warn : LogLevel::Info);
 
   geometry::WallStageInput input;
