@@ -6,6 +6,9 @@
 # --- conservation of momentum, angular momentum and mass (solver library) ---
 sphworks_test(test_validation_conservation SOURCES test_conservation.cpp
   LIBS sphworks::solver LABELS validation TIMEOUT 300)
+# The dynamic boundary's density floor (no tension in the walls).
+sphworks_test(test_validation_dynamic_boundary SOURCES test_dynamic_boundary.cpp
+  LIBS sphworks::solver LABELS validation TIMEOUT 120)
 
 # Still water in a tank (cases/hydrostatic-tank, lattice wall layout): weight on the tank,
 # p(z), velocity noise, at the issue's acceptance values (docs/validation.md "Hydrostatic tank").

@@ -419,9 +419,17 @@ StepInfo Wcsph::advance_step(SimState& st) {
   const double dt = info.dt;
   // The new density, and a fluid particle's displacement: symplectic dt u_{n+1}; Verlet
   // dt u_n + dt^2/2 a_n (Verlet's position update, DualSPHysics's too).
+  // The dynamic boundary holds no tension: its density stays at or above rho0, as in
+  // DualSPHysics's dynamic boundary. Its pressure is clamped at 0 below rho0 anyway; without
+  // the floor the deficit kept growing wherever water ran past a wall and left it (the `seed`
+  // run at the paper's spacing: a floor particle at -0.27 kg/m^3 at t = 3.63 s), and a wall
+  // in deficit stays soft until continuity has filled it again.
+  const bool dynamic_walls = ph.boundary == Boundary::Dynamic;
   const auto density_new = [&](std::size_t i) {
     if (buffer(i)) return ps.density[i];  // prescribed by the inflow zone
-    return euler ? ps.density[i] + dt * drho_[i] : st.density_prev[i] + (2 * dt) * drho_[i];
+    const double rho =
+        euler ? ps.density[i] + dt * drho_[i] : st.density_prev[i] + (2 * dt) * drho_[i];
+    return dynamic_walls && ps.kind[i] != Kind::Fluid && rho < ph.rho0 ? ph.rho0 : rho;
   };
   const auto displacement = [&](std::size_t i) -> Vec3 {
     if (!verlet || buffer(i)) return dt * u_new[i];
