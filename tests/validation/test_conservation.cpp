@@ -4,6 +4,7 @@
 #include "sphworks/solver/settings.hpp"
 #include "sphworks/solver/state.hpp"
 #include "sphworks/solver/wcsph.hpp"
+#include "small_wcsph_settings.hpp"
 
 #include "sphworks/core/log.hpp"
 
@@ -40,23 +41,6 @@ SimState block(int n, double dr, double rho0) {
   return st;
 }
 
-Settings base_settings(double dr, const Vec3& lo, const Vec3& hi) {
-  Settings s;
-  s.dr = dr;
-  s.physics.preset = "none";
-  s.physics.kernel = sph::KernelName::Wendland;
-  s.physics.alpha = 1.5;
-  s.physics.c0 = 10;
-  s.physics.gravity = Vec3::Zero();
-  s.physics.nu = 1e-6;
-  s.physics.laminar_factor = 20;
-  s.domain.min = lo;
-  s.domain.max = hi;
-  s.domain.faces.fill(FacePolicy::Open);
-  s.threads = 1;  // 1000 particles: threads would only wait on each other
-  return s;
-}
-
 Vec3 momentum(const ParticleSet& ps) {
   Vec3 p = Vec3::Zero();
   for (std::size_t i = 0; i < ps.size(); ++i) p += ps.mass[i] * ps.velocity[i];
@@ -83,7 +67,7 @@ double mass_of(const ParticleSet& ps) {
 static void check_linear_momentum(TimeScheme scheme_kind) {
   const int n = 10;
   const double dr = 0.01, L = n * dr;
-  Settings s = base_settings(dr, Vec3::Zero(), Vec3::Constant(L));
+  Settings s = small_wcsph_settings(dr, Vec3::Zero(), Vec3::Constant(L));
   s.domain.faces.fill(FacePolicy::Periodic);
   s.physics.artificial_viscosity = 0.05;
   s.physics.diffusion = Diffusion::Molteni;
@@ -126,7 +110,7 @@ TEST(Conservation, AngularMomentumRotatingDroplet) {
   const int n = 12;
   const double dr = 0.01;
   const Vec3 c = Vec3::Constant(0.5 * n * dr);
-  Settings s = base_settings(dr, Vec3::Constant(-0.1), Vec3::Constant(0.22));
+  Settings s = small_wcsph_settings(dr, Vec3::Constant(-0.1), Vec3::Constant(0.22));
   s.physics.artificial_viscosity = 0.1;
   s.physics.diffusion = Diffusion::Molteni;
   SimState st = block(n, dr, 1000);

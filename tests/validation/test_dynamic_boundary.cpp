@@ -6,6 +6,7 @@
 #include "sphworks/solver/settings.hpp"
 #include "sphworks/solver/state.hpp"
 #include "sphworks/solver/wcsph.hpp"
+#include "small_wcsph_settings.hpp"
 
 #include "sphworks/core/log.hpp"
 
@@ -50,20 +51,8 @@ TEST(DynamicBoundary, WallDensityStaysAtRho0WhenTheWaterLeaves) {
   st.meta.dr = dr;
   st.meta.next_id = i;
 
-  Settings s;
-  s.dr = dr;
-  s.physics.preset = "none";
-  s.physics.kernel = sph::KernelName::Wendland;
-  s.physics.alpha = 1.5;
-  s.physics.c0 = 10;
-  s.physics.gravity = Vec3::Zero();
-  s.physics.nu = 1e-6;
-  s.physics.laminar_factor = 20;
+  Settings s = small_wcsph_settings(dr, Vec3(-0.05, -0.05, -0.05), Vec3(0.17, 0.17, 0.3));
   s.physics.boundary = Boundary::Dynamic;
-  s.domain.min = Vec3(-0.05, -0.05, -0.05);
-  s.domain.max = Vec3(0.17, 0.17, 0.3);
-  s.domain.faces.fill(FacePolicy::Open);
-  s.threads = 1;
 
   std::ostringstream sink;
   Log log(sink);
