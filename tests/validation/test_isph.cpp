@@ -134,7 +134,8 @@ TEST(ISPH_SUITE, FirstStepPressureIsHydrostatic) {
 
 TEST(ISPH_SUITE, StaysStillForOneSecond) {
   const fs::path dir = sphworks::test::scratch_dir();
-  const std::string log = run_tank(dir, "", "solver.t_end=1.0 output.interval=0.5");
+  const std::string log =
+      run_tank(dir, "", "solver.t_end=1.0 output.interval=0.5 solver.ppe_divergence=true");
   ASSERT_FALSE(HasFailure()) << log;
   EXPECT_NE(log.find(" 0 fluid particles left through open faces"), std::string::npos) << log;
   const auto ckpt = io::read_checkpoint(dir / "out/checkpoint.h5");
@@ -163,6 +164,14 @@ TEST(ISPH_SUITE, StaysStillForOneSecond) {
   EXPECT_LE(urms, kLimit * 5e-3 * ref);
   EXPECT_LE(umax, kLimit * 3e-2 * ref);
   EXPECT_LE(worst, kLimit * 0.1 * dr);
+  // How incompressible each step was (ppe.csv): still water changes its volume by ~1e-5 a step
+  // (lattice noise at ~1e-3 m/s); a tank that moves shows far more.
+  const auto div_out = csv_column(dir / "out/ppe.csv", "dt D(u) [-]");
+  ASSERT_GE(div_out.size(), 150u);  // one row a step (probes.csv has the final state too)
+  const double div_max = *std::max_element(div_out.begin(), div_out.end());
+  std::cout << "largest RMS relative volume change of a step after the projection: " << div_max << "\n";
+  EXPECT_GT(div_max, 0);
+  EXPECT_LE(div_max, kLimit * 1e-4);
 }
 
 #endif  // !SPHWORKS_ISPH_LONG
@@ -170,10 +179,11 @@ TEST(ISPH_SUITE, StaysStillForOneSecond) {
 TEST(ISPH_SUITE, RestartContinuesBitForBit) {
   // 6 steps in one go against 3 + --restart + 3: every field of every particle identical.
   const fs::path a = sphworks::test::scratch_dir() / "straight", b = a.parent_path() / "restarted";
-  run_tank(a, "", "--until-step 6");
-  run_tank(b, "", "--until-step 3");
-  const std::string log = run_stage("sph-solve", tank_case(), "--run-dir", b,
-                                    "--restart --until-step 6 --set solver.scheme=isph");
+  run_tank(a, "", "solver.ppe_divergence=true --until-step 6");
+  run_tank(b, "", "solver.ppe_divergence=true --until-step 3");
+  const std::string log =
+      run_stage("sph-solve", tank_case(), "--run-dir", b,
+                "--restart --until-step 6 --set solver.scheme=isph solver.ppe_divergence=true");
   ASSERT_FALSE(HasFailure()) << log;
   const auto ca = io::read_checkpoint(a / "out/checkpoint.h5");
   const auto cb = io::read_checkpoint(b / "out/checkpoint.h5");
@@ -190,7 +200,7 @@ TEST(ISPH_SUITE, RestartContinuesBitForBit) {
   EXPECT_EQ(differ, 0u);
   EXPECT_EQ(ca.state.reals.at("time"), cb.state.reals.at("time"));
   // ppe.csv: the same solves (its timing columns differ, of course).
-  for (const char* col : {"iterations", "relative_residual"})
+  for (const char* col : {"iterations", "relative_residual", "dt D(u*) [-]", "dt D(u) [-]"})
     EXPECT_EQ(csv_column(a / "out/ppe.csv", col), csv_column(b / "out/ppe.csv", col)) << col;
 }
 

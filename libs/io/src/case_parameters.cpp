@@ -327,6 +327,13 @@ void solver_section(ParameterTable& t) {
           "the surface of deeper water keeps its Dirichlet rows.")
             .above(0)
             .defaults_to("3"));
+  t.add(P("solver.ppe_divergence", T::Bool, "",
+          "ISPH: write to out/ppe.csv how incompressible each step was, the RMS of dt D(u*) "
+          "and of dt D(u_{n+1}) over the fluid unknowns of the PPE (the relative volume change "
+          "before and after the projection, docs/isph.md \"ppe.csv\"); one more pass over the "
+          "fluid's pairs a step (about 7 % of a step on SPHERIC `ci`). Off: the two columns "
+          "read 0.")
+            .defaults_to("false"));
   t.add(P("solver.turbulence", T::String, "",
           "ISPH: `none` (the laminar term of fluid.nu only) or `smagorinsky` (an eddy "
           "viscosity (Cs dr)^2 |S| from each fluid particle's strain rate added to nu in the "

@@ -428,6 +428,37 @@ void Isph::clamp_negative_pressure(const ParticleSet& ps, const sph::PpeParams& 
     if (tension_[sys_.particle_of[r]] == 1) x_[r] = 0;
 }
 
+// How incompressible the step was: the RMS of dt D(u*) and of dt D(u_{n+1}) over the fluid
+// particles that are unknowns of the PPE (an exact projection leaves ~0; docs/isph.md
+// "How much divergence the projection removes"). Walls are at rest after the step; before it
+// they carry the predictor's u* as in the PPE's source.
+void Isph::projection_divergence(const SimState& st, double dt, StepInfo& info) {
+  const ParticleSet& ps = st.particles;
+  const std::size_t n = ps.size();
+  u_after_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    u_after_[i] = ps.kind[i] == Kind::Fluid ? u_new_[i] : ps.velocity[i];
+  if (dist_) dist_->refresh(u_after_);  // the ghosts' corrected velocities
+  div_in_.resize(n);
+  div_out_.resize(n);
+  sph::with_kernel(settings_.physics.kernel, settings_.h(), [&](const auto& kernel) {
+    sph::fluid_divergence(kernel, active_grid(), ps, settings_.physics.rho0, u_star_, u_after_,
+                          div_in_, div_out_, settings_.threads, wet());
+  });
+  std::vector<double> sums{0.0, 0.0, 0.0};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ps.kind[i] != Kind::Fluid || ghost(i) || sys_.role[i] != sph::PpeRole::Unknown) continue;
+    sums[0] += div_in_[i] * div_in_[i];
+    sums[1] += div_out_[i] * div_out_[i];
+    sums[2] += 1;
+  }
+  if (dist_) dist_->sum(sums);
+  if (sums[2] > 0) {
+    info.ppe_divergence_in = dt * std::sqrt(sums[0] / sums[2]);
+    info.ppe_divergence_out = dt * std::sqrt(sums[1] / sums[2]);
+  }
+}
+
 StepInfo Isph::advance(SimState& st) {
   ParticleSet& ps = st.particles;
   const PhysicsSettings& ph = settings_.physics;
@@ -583,6 +614,7 @@ StepInfo Isph::advance(SimState& st) {
     }
   });
   if (dist_) info.max_accel = dist_->max(info.max_accel);
+  if (settings_.isph.divergence_report) projection_divergence(st, dt, info);
   body_force_ = detail::step_body_forces(ps, force_, num_bodies_, dist_);
 
   // Positions (eq. 16) and the guards, before anything is written.

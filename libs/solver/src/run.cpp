@@ -386,7 +386,8 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
   if (s.scheme == SchemeName::Isph && rank == 0)
     ppe_csv.emplace(out / "ppe.csv",
                     std::vector<std::string>{"dt [s]", "iterations", "relative_residual",
-                                             "setup [s]", "solve [s]", "rows", "dirichlet_rows"},
+                                             "setup [s]", "solve [s]", "rows", "dirichlet_rows",
+                                             "dt D(u*) [-]", "dt D(u) [-]"},
                     resume);
 
   // The mass balance at every snapshot (docs/open-boundaries.md "mass.csv"): the fluid inside
@@ -530,7 +531,8 @@ RunSummary run_solver(const io::CaseConfig& cfg, const RunOptions& opt, Log& mai
     if (ppe_csv) {
       const std::vector<double> row{info.dt, double(info.ppe_iterations), info.ppe_residual,
                                     info.ppe_setup_seconds, info.ppe_solve_seconds,
-                                    double(info.ppe_rows), double(info.ppe_surface)};
+                                    double(info.ppe_rows), double(info.ppe_surface),
+                                    info.ppe_divergence_in, info.ppe_divergence_out};
       ppe_csv->add_row(step_n, time_n, row);
     }
     if (info.deleted > 0)

@@ -199,6 +199,7 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
   is.clamp_negative = r.string("solver.ppe_negative_pressure") == "clamp";
   is.surface_air = r.string("solver.ppe_surface") == "air";
   is.air_depth = cfg.real("solver.ppe_air_depth");
+  is.divergence_report = cfg.boolean("solver.ppe_divergence");
   if (is.surface_air && !is.marrone && s.scheme == SchemeName::Isph)
     throw InputError(input_message(file, "solver.ppe_surface",
                                    "`air` needs the surface normals of Marrone's detection",

@@ -55,6 +55,7 @@ class Isph final : public Scheme {
   double time_step(const SimState& state, StepInfo& info) const;
   // nu_t_ and nu_t_max_ from the strain rates of the step's start (solver.turbulence).
   void eddy_viscosity(const SimState& state);
+  void projection_divergence(const SimState& state, double dt, StepInfo& info);
   spatial::CellGrid& active_grid() { return dist_ ? dist_->grid() : grid_; }
   bool ghost(std::size_t i) const { return dist_ && dist_->is_ghost(i); }
   // Runs a step's guards; across ranks every rank then stops alike (Distribution::agree).
@@ -86,6 +87,8 @@ class Isph final : public Scheme {
   std::vector<Vec3> body_force_;
   std::vector<Vec3> force_, u_star_, u_new_, visc_acc_, shift_, void_, normal_, grad_;
   std::vector<double> div_, p_new_, x_, p_dir_;
+  std::vector<Vec3> u_after_;                   // the new velocity, walls at rest (ppe.csv)
+  std::vector<double> div_in_, div_out_;         // D(u*), D(u_{n+1}) of the fluid
   bool has_buffer_ = false;  // an inflow buffer in the storage (Dirichlet rows of its own)
   std::vector<std::uint8_t> surface_;
   // Air closure (solver.ppe_surface = air): the surface rows closed by air, and the rows that

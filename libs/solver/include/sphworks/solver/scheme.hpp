@@ -45,6 +45,10 @@ struct StepInfo {
   double ppe_residual = 0;         ///< relative, recomputed from the assembled matrix
   double ppe_setup_seconds = 0, ppe_solve_seconds = 0;
   std::size_t ppe_rows = 0, ppe_surface = 0;
+  /// RMS over the fluid particles that are unknowns of the PPE of dt D(u*), the divergence the
+  /// projection is given, and of dt D(u_{n+1}), what it left: the relative volume change of a
+  /// step before and after it (docs/isph.md "ppe.csv").
+  double ppe_divergence_in = 0, ppe_divergence_out = 0;
 };
 
 class Scheme {

@@ -72,6 +72,8 @@ struct IsphSettings {
   /// support as air at p = 0 on the surface (true), not Dirichlet rows (sph/ppe.hpp).
   bool surface_air = false;
   double air_depth = 3;  ///< dr: air-closed are the surface particles with less fluid below
+  /// ppe.csv gets the RMS of dt D(u*) and dt D(u_{n+1}) over the fluid unknowns (a pass more).
+  bool divergence_report = false;
   /// Smagorinsky eddy viscosity (Cs dr)^2 |S| added to nu in the predictor's laminar term;
   /// 0: none (solver.turbulence).
   double smagorinsky_cs = 0;

@@ -95,4 +95,34 @@ void velocity_divergence(const K& kernel, const spatial::CellGrid& grid, const P
       threads);
 }
 
+/// The SPH divergence D_a(u) = sum_b V_b (u_a - u_b).grad_a W_ab of two velocity fields in one
+/// pass, for the fluid particles (0 for the others; every neighbour counts, walls with the
+/// velocity given for them): the projection's source field and its result (docs/isph.md
+/// "ppe.csv"). wet_fluid: as pressure_gradient's (the fluid rows are in wet cells).
+template <class K>
+void fluid_divergence(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
+                      double rho0, std::span<const Vec3> u1, std::span<const Vec3> u2,
+                      std::span<double> d1, std::span<double> d2, int threads = 0,
+                      const spatial::ActiveCells* wet_fluid = nullptr) {
+  const std::size_t n = ps.size();
+  if (u1.size() != n || u2.size() != n || d1.size() != n || d2.size() != n)
+    throw Error("fluid_divergence: the arrays need one entry per particle");
+  const Kind* kind = ps.kind.data();
+  const double* m = ps.mass.data();
+  for (std::size_t i = 0; i < n; ++i) d1[i] = d2[i] = 0.0;
+  const auto pair = [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
+    if (kind[a] != Kind::Fluid || !(r2 > 0)) return;
+    const double r = std::sqrt(r2);
+    const Vec3 gw = (m[b] / rho0) * (kernel.dW(r) / r) * r_ab;
+    d1[a] += (u1[a] - u1[b]).dot(gw);
+    d2[a] += (u2[a] - u2[b]).dot(gw);
+  };
+  const std::span<const Vec3> x(ps.position);
+  if (!wet_fluid)
+    spatial::for_each_neighbour(grid, x, kernel.support(), pair, threads);
+  else
+    spatial::for_each_neighbour(grid, x, kernel.support(), pair, threads, wet_fluid,
+                                spatial::Gather::OfWet);
+}
+
 }  // namespace sphworks::sph
