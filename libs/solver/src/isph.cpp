@@ -442,8 +442,8 @@ void Isph::projection_divergence(const SimState& st, double dt, StepInfo& info) 
   div_in_.resize(n);
   div_out_.resize(n);
   sph::with_kernel(settings_.physics.kernel, settings_.h(), [&](const auto& kernel) {
-    sph::fluid_divergence(kernel, active_grid(), ps, settings_.physics.rho0, u_star_, u_after_,
-                          div_in_, div_out_, settings_.threads, wet());
+    sph::velocity_divergence(kernel, active_grid(), ps, settings_.physics.rho0, u_star_,
+                             u_after_, div_in_, div_out_, settings_.threads, wet());
   });
   std::vector<double> sums{0.0, 0.0, 0.0};
   for (std::size_t i = 0; i < n; ++i) {

@@ -73,49 +73,20 @@ void pressure_gradient(const K& kernel, const spatial::CellGrid& grid, const Par
       if (kind[i] == Kind::Fluid) grad_out[i] = L[i] * grad_out[i];
 }
 
-/// The SPH divergence of a velocity field, -Sum_b V_b u_ab . grad_a W_ab (V_b = m_b/rho0), for
-/// fluid particles (zero for the others): the quantity the projection drives to zero.
-template <class K>
-void velocity_divergence(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
-                         double rho0, std::span<const Vec3> u, std::span<double> div_out,
-                         int threads = 0) {
-  const std::size_t n = ps.size();
-  if (u.size() != n || div_out.size() != n)
-    throw Error("velocity_divergence: the arrays need one entry per particle");
-  const Kind* kind = ps.kind.data();
-  const double* m = ps.mass.data();
-  for (std::size_t i = 0; i < n; ++i) div_out[i] = 0;
-  spatial::for_each_neighbour(
-      grid, std::span<const Vec3>(ps.position), kernel.support(),
-      [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
-        if (kind[a] != Kind::Fluid || !(r2 > 0)) return;
-        const double r = std::sqrt(r2);
-        div_out[a] -= (m[b] / rho0) * (kernel.dW(r) / r) * (u[a] - u[b]).dot(r_ab);
-      },
-      threads);
-}
+namespace detail {
 
-/// The SPH divergence D_a(u) = sum_b V_b (u_a - u_b).grad_a W_ab of two velocity fields in one
-/// pass, for the fluid particles (0 for the others; every neighbour counts, walls with the
-/// velocity given for them): the projection's source field and its result (docs/isph.md
-/// "ppe.csv"). wet_fluid: as pressure_gradient's (the fluid rows are in wet cells).
-template <class K>
-void fluid_divergence(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
-                      double rho0, std::span<const Vec3> u1, std::span<const Vec3> u2,
-                      std::span<double> d1, std::span<double> d2, int threads = 0,
-                      const spatial::ActiveCells* wet_fluid = nullptr) {
-  const std::size_t n = ps.size();
-  if (u1.size() != n || u2.size() != n || d1.size() != n || d2.size() != n)
-    throw Error("fluid_divergence: the arrays need one entry per particle");
+// The pass of velocity_divergence: f(a, b, V_b grad_a W_ab) for every fluid particle a and each
+// of its neighbours b; with wet_fluid (as pressure_gradient's) only the wet cells' rows, which
+// hold every fluid particle.
+template <class K, class F>
+void fluid_pairs(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
+                 double rho0, int threads, const spatial::ActiveCells* wet_fluid, F&& f) {
   const Kind* kind = ps.kind.data();
   const double* m = ps.mass.data();
-  for (std::size_t i = 0; i < n; ++i) d1[i] = d2[i] = 0.0;
   const auto pair = [&](std::size_t a, std::size_t b, const Vec3& r_ab, double r2) {
     if (kind[a] != Kind::Fluid || !(r2 > 0)) return;
     const double r = std::sqrt(r2);
-    const Vec3 gw = (m[b] / rho0) * (kernel.dW(r) / r) * r_ab;
-    d1[a] += (u1[a] - u1[b]).dot(gw);
-    d2[a] += (u2[a] - u2[b]).dot(gw);
+    f(a, b, ((m[b] / rho0) * (kernel.dW(r) / r)) * r_ab);
   };
   const std::span<const Vec3> x(ps.position);
   if (!wet_fluid)
@@ -123,6 +94,42 @@ void fluid_divergence(const K& kernel, const spatial::CellGrid& grid, const Part
   else
     spatial::for_each_neighbour(grid, x, kernel.support(), pair, threads, wet_fluid,
                                 spatial::Gather::OfWet);
+}
+
+}  // namespace detail
+
+/// The SPH divergence of a velocity field, -Sum_b V_b u_ab . grad_a W_ab (V_b = m_b/rho0), for
+/// fluid particles (zero for the others): the quantity the projection drives to zero.
+template <class K>
+void velocity_divergence(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
+                         double rho0, std::span<const Vec3> u, std::span<double> div_out,
+                         int threads = 0, const spatial::ActiveCells* wet_fluid = nullptr) {
+  const std::size_t n = ps.size();
+  if (u.size() != n || div_out.size() != n)
+    throw Error("velocity_divergence: the arrays need one entry per particle");
+  for (std::size_t i = 0; i < n; ++i) div_out[i] = 0;
+  detail::fluid_pairs(kernel, grid, ps, rho0, threads, wet_fluid,
+                      [&](std::size_t a, std::size_t b, const Vec3& vgw) {
+                        div_out[a] -= (u[a] - u[b]).dot(vgw);
+                      });
+}
+
+/// The same for two fields in one pass (the projection's source field and its result,
+/// docs/isph.md "ppe.csv").
+template <class K>
+void velocity_divergence(const K& kernel, const spatial::CellGrid& grid, const ParticleSet& ps,
+                         double rho0, std::span<const Vec3> u1, std::span<const Vec3> u2,
+                         std::span<double> d1, std::span<double> d2, int threads = 0,
+                         const spatial::ActiveCells* wet_fluid = nullptr) {
+  const std::size_t n = ps.size();
+  if (u1.size() != n || u2.size() != n || d1.size() != n || d2.size() != n)
+    throw Error("velocity_divergence: the arrays need one entry per particle");
+  for (std::size_t i = 0; i < n; ++i) d1[i] = d2[i] = 0.0;
+  detail::fluid_pairs(kernel, grid, ps, rho0, threads, wet_fluid,
+                      [&](std::size_t a, std::size_t b, const Vec3& vgw) {
+                        d1[a] -= (u1[a] - u1[b]).dot(vgw);
+                        d2[a] -= (u2[a] - u2[b]).dot(vgw);
+                      });
 }
 
 }  // namespace sphworks::sph
