@@ -134,15 +134,17 @@ class SurfaceQuery {
 
 /// One node of the lattice layout (WallLayout::Lattice): a fluid-lattice node behind a body.
 struct LatticeNode {
-  Vec3 position, normal;                ///< raw (not wrapped); unit, towards the surface point
-  double depth = 0;                     ///< distance to the surface
+  Vec3 position, normal;                ///< raw (not wrapped); unit, towards the fluid side
+  double depth = 0;                     ///< distance behind the surface (<= 0 in front)
   std::array<std::int64_t, 3> index{};  ///< node origin + (index + 1/2) dr
 };
 
 /// The fluid lattice's nodes (o.lattice_origin + (i + 1/2) o.dr) behind the surface of `q`
-/// (built on `m`), at a depth in (0, reach), whose nearest feature is not on an open border;
-/// on periodic axes only nodes in [domain_min, domain_max) (each node once). In index order.
+/// (built on `m`), at a depth in (0, reach), and those in front of it or on it no farther than
+/// `front` (the nodes the fluid's clearance removes; depth <= 0 there, normal the way to the
+/// fluid), whose nearest feature is not on an open border; on periodic axes only nodes in
+/// [domain_min, domain_max) (each node once). In index order.
 std::vector<LatticeNode> lattice_nodes(const WeldedMesh& m, const SurfaceQuery& q,
-                                       const AnalysisOptions& o, double reach);
+                                       const AnalysisOptions& o, double reach, double front);
 
 }  // namespace sphworks::geometry::wall

@@ -8,7 +8,7 @@
 namespace sphworks::geometry::wall {
 
 std::vector<LatticeNode> lattice_nodes(const WeldedMesh& m, const SurfaceQuery& q,
-                                       const AnalysisOptions& o, double reach) {
+                                       const AnalysisOptions& o, double reach, double front) {
   std::vector<LatticeNode> out;
   if (m.vertices.empty()) return out;
   const double dr = o.dr;
@@ -35,13 +35,23 @@ std::vector<LatticeNode> lattice_nodes(const WeldedMesh& m, const SurfaceQuery& 
         const Vec3 x = o.lattice_origin + dr * Vec3(i + 0.5, j + 0.5, k + 0.5);
         if (!in_period(x)) continue;
         const SurfacePoint c = q.classify(x);
-        // A node on the surface (depth 0) belongs to neither side: the fluid lattice's nodes
-        // are taken in front of surfaces, so it is left out here too.
-        if (!c.behind || c.on_border || !(c.distance > 1e-9 * dr) || c.distance >= reach) continue;
+        if (c.on_border) continue;
         LatticeNode n;
         n.position = x;
-        n.normal = (c.point - x) / c.distance;
-        n.depth = c.distance;
+        if (c.behind && c.distance > 1e-9 * dr) {
+          if (c.distance >= reach) continue;
+          n.normal = (c.point - x) / c.distance;
+          n.depth = c.distance;
+        } else {
+          // In front of the surface or on it: stage 1 drops the fluid nodes within its
+          // clearance, so they are boundary nodes here, or the lattice would have a hole
+          // between the fluid and the walls (a kernel sum short by up to 70 % above an
+          // off-lattice face, docs/walls.md). `front` is the clearance less a margin: a node at
+          // the clearance itself, which stage 1 may have kept, must not be taken twice.
+          if (c.distance > front) continue;
+          n.normal = c.distance > 1e-9 * dr ? Vec3((x - c.point) / c.distance) : m.normals[c.triangle];
+          n.depth = -c.distance;
+        }
         n.index = {i, j, k};
         out.push_back(n);
       }

@@ -289,7 +289,8 @@ ParticleSet generate_walls(const io::SurfaceSet& surfaces, const std::vector<Wal
     if (fm.triangles.empty()) continue;
     const wall::SurfaceQuery fq(fm);
     wall::AnalysisOptions ao{dr, opt.lattice_origin, opt.periodic_axes, opt.domain_min, opt.domain_max, 0.0};
-    const auto nodes = wall::lattice_nodes(fm, fq, ao, (work[s].N + 1.0) * dr);
+    const double front = (opt.fluid_clearance_dr - 1e-6) * dr;
+    const auto nodes = wall::lattice_nodes(fm, fq, ao, (work[s].N + 1.0) * dr, front);
     std::unordered_map<std::uint64_t, std::size_t> wall_at;  // this body's wall nodes by index
     std::vector<const wall::LatticeNode*> deeper;
     for (const auto& n : nodes) {

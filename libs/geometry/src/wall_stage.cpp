@@ -34,6 +34,7 @@ WallStageInput wall_input_from_case(const io::CaseConfig& c, io::SurfaceSet surf
   if (c.has("domain.min")) in.options.domain_min = c.vec3("domain.min") - surfaces.local_origin;
   if (c.has("domain.max")) in.options.domain_max = c.vec3("domain.max") - surfaces.local_origin;
   in.clearance = c.real("lattice.clearance") * dr;
+  in.options.fluid_clearance_dr = c.real("lattice.clearance");
 
   for (std::size_t b = 0; b < surfaces.bodies.size(); ++b) {
     const auto& body = surfaces.bodies[b];

@@ -163,8 +163,10 @@ void geometry_section(ParameterTable& t) {
   t.add(P("geometry.*.wall_layout", T::String, "",
           "sph-wall: `surface` puts the wall layer on the surface and the layers along the "
           "normals (made for the dynamic boundary); `lattice` continues the fluid lattice "
-          "behind the surface, (k + 1/2) dr deep with unit volumes, the dummy-particle layout "
-          "the Adami boundary needs to hold still water still (docs/walls.md).")
+          "behind the surface, (k + 1/2) dr deep with unit volumes, and takes the nodes in "
+          "front of it that the fluid's clearance leaves out, so that fluid and walls fill the "
+          "lattice: the dummy-particle layout the Adami boundary needs to hold still water "
+          "still (docs/walls.md).")
             .one_of({"surface", "lattice"})
             .defaults_to("\"surface\""));
   t.add(P("geometry.*.project_to", T::String, "",

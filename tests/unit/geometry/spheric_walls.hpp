@@ -118,7 +118,8 @@ const std::vector<Preset> kPresets{{sph::KernelName::Quartic, 1.5, true},
 // With assert_band false the values are only printed (measured, recorded in docs/walls.md).
 inline void check_completeness(const std::vector<Vec3>& pos, const std::vector<double>& vol,
                         const std::vector<Vec3>& points, double dr, double period, const char* what,
-                        bool assert_band, double lo = 0.97, double hi = 1.03, bool every_kernel = false) {
+                        bool assert_band, double lo = 0.97, double hi = 1.03, bool every_kernel = false,
+                        bool with_cubic_1 = false) {
   Bins bins(pos, 3.75 * dr, period);
   for (const auto& p : kPresets) {
     sph::with_kernel(p.k, p.alpha * dr, [&](const auto& k) {
@@ -137,7 +138,7 @@ inline void check_completeness(const std::vector<Vec3>& pos, const std::vector<d
       std::printf("completeness %s %s alpha=%.3f: min %.4f max %.4f (%zu points, %zu outside [0.97, 1.03])\n", what,
                   std::string(sph::kernel_name(p.k)).c_str(), p.alpha, mn, mx, points.size(), out);
       const bool cubic_1 = p.k == sph::KernelName::Cubic && p.alpha == 1.0;
-      if (assert_band && (p.band_met || (every_kernel && !cubic_1))) {
+      if (assert_band && (p.band_met || (every_kernel && (with_cubic_1 || !cubic_1)))) {
         EXPECT_GE(mn, lo) << what << " " << sph::kernel_name(p.k) << " " << p.alpha;
         EXPECT_LE(mx, hi) << what << " " << sph::kernel_name(p.k) << " " << p.alpha;
       }
@@ -176,7 +177,7 @@ const char* const kRegionNames[kRegions] = {"tank faces (on lattice)", "tank con
                                             "box faces", "box convex edges", "box convex corners",
                                             "box-floor concave edges (two bodies)"};
 
-inline std::array<std::vector<Vec3>, kRegions> spheric_region_points() {
+inline std::array<std::vector<Vec3>, kRegions> spheric_region_points(std::size_t want = 1200) {
   const double c = 0.25 * kDr, S = 3.75 * kDr;
   std::array<std::vector<Vec3>, kRegions> pts;
   std::mt19937_64 rng(11);
@@ -201,7 +202,6 @@ inline std::array<std::vector<Vec3>, kRegions> spheric_region_points() {
     if (off) return TankOff;
     return near == 1 ? TankFace : near == 2 ? TankEdge : TankCorner;
   };
-  const std::size_t want = 1200;
   for (int n = 0; n < 400000; ++n) {
     Vec3 x;
     const double u = U(rng);

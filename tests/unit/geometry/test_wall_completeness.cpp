@@ -211,3 +211,24 @@ TEST(WallSampling, DISABLED_LeastSquaresVolumesReachTheBandForThePresetKernels) 
   for (int reg = 0; reg < kRegions; ++reg)
     check_completeness(pos2, vol2, pts[reg], kDr, 0, kRegionNames[reg], true, 0.97, 1.03, true);
 }
+
+// The lattice layout (wall_layout = "lattice") on the same bodies: the fluid lattice continued
+// behind the surfaces, with the nodes the fluid's clearance leaves out in front of the box's
+// off-lattice faces. Fluid and boundary fill the lattice, so every region is the interior
+// lattice sum for every preset kernel, cubic alpha 1 (the ISPH `seed` kernel) included:
+// measured 0.9984-1.0031 over the five kernels at 10,000 points (docs/walls.md).
+TEST(WallSampling, SphericLatticeLayoutKernelCompleteness) {
+  auto specs = spheric_specs();
+  for (auto& s : specs) s.layout = g::WallLayout::Lattice;
+  g::WallReport rep;
+  const ParticleSet ps = g::generate_walls(spheric_surfaces(), specs, spheric_options(), rep);
+  std::vector<Vec3> pos;
+  std::vector<double> vol;
+  append_set(pos, vol, ps);
+  append_set(pos, vol, spheric_fluid());
+  const auto pts = spheric_region_points(1250);
+  for (int r = 0; r < kRegions; ++r) {
+    ASSERT_GE(pts[r].size(), 1250u) << kRegionNames[r];
+    check_completeness(pos, vol, pts[r], kDr, 0, kRegionNames[r], true, 0.97, 1.03, true, true);
+  }
+}

@@ -3,7 +3,9 @@
 // on the hydrostatic tank (an open-top box), parents and fill, the kernel-gradient sums that
 // make a hydrostatic field an equilibrium, and a box standing on a floor (faces in contact).
 #include "sphworks/core/error.hpp"
+#include "sphworks/geometry/fill.hpp"
 #include "sphworks/geometry/primitives.hpp"
+#include "sphworks/geometry/solid.hpp"
 #include "sphworks/geometry/wall_sampling.hpp"
 #include "sphworks/sph/kernels.hpp"
 #include "surface_bodies.hpp"
@@ -206,6 +208,67 @@ TEST(WallLattice, BoxStandingOnTheFloor) {
     }
   }
   EXPECT_EQ(in_box, 4u * 4u * 4u);  // the box's interior nodes: 4 x 4 x 4, all within 4 dr
+}
+
+// A box off the lattice on the floor of a lattice tank, the water filled by stage 1's own fill
+// with its clearance: every lattice node of the tank below the water level is fluid or boundary,
+// never both and never neither. Stage 1 leaves out the nodes within the clearance in front of
+// the box's faces (0.15-0.45 dr off them here), so the boundary takes them; without them the
+// kernel sum above such a face falls to 0.32 (cubic, alpha 1; docs/walls.md).
+TEST(WallLattice, FluidAndBoundaryFillTheLatticeAroundAnOffLatticeBox) {
+  const Vec3 lo(0.1037, 0.0912, 0.0), hi(0.2071, 0.2013, 0.1029);
+  io::SurfaceSet s = tank_surfaces();
+  s.bodies.push_back(test::solid_box("box", lo, hi));
+  TriangleMesh surfaces = s.bodies[0].mesh;
+  surfaces.append(s.bodies[1].mesh);
+  const g::SurfaceDistance distance(surfaces);
+  const g::Solid water(g::box_mesh(Vec3::Zero(), Vec3(0.3, 0.3, 0.3))), box(g::box_mesh(lo, hi));
+  for (double clearance : {0.25, 0.4}) {
+    g::WallOptions o = options();
+    o.fluid_clearance_dr = clearance;
+    g::WallReport rep;
+    const ParticleSet ps = g::generate_walls(
+        s, {lattice_spec("tank", 0, io::FluidSide::Inside), lattice_spec("box", 1, io::FluidSide::Outside)}, o,
+        rep);
+    g::FillRequest rq;
+    rq.lattice = g::Lattice{Vec3::Zero(), kDr};
+    rq.fluid_volumes = {&water};
+    rq.excluded_solids = {&box};
+    rq.clearance_surfaces = &distance;
+    rq.clearance = clearance * kDr;
+    rq.box_min = water.bbox_min();
+    rq.box_max = water.bbox_max();
+    const g::FillResult fluid = g::fill_lattice(rq);
+    ASSERT_GT(fluid.removed_by_clearance, 0u);
+    std::set<Index> in_fluid, in_boundary;
+    for (const Vec3& x : fluid.positions) in_fluid.insert(index_of(x, kDr));
+    std::size_t front = 0;
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+      const Vec3& x = ps.position[p];
+      EXPECT_TRUE(in_boundary.insert(index_of(x, kDr)).second) << "node twice";
+      const bool in_the_box = (x - lo).minCoeff() > 0 && (hi - x).minCoeff() > 0;
+      if (ps.body[p] == 1 && !in_the_box) {
+        ++front;
+        EXPECT_EQ(ps.kind[p], Kind::Wall);
+        const Vec3 outward = x - x.cwiseMax(lo).cwiseMin(hi);  // from the box to the node
+        EXPECT_GT(ps.normal[p].dot(outward), 0) << "normal towards the fluid";
+        EXPECT_LE(outward.norm(), clearance * kDr);
+      }
+    }
+    EXPECT_GT(front, 0u);
+    std::size_t neither = 0, both = 0;
+    for (long i = 0; i < 12; ++i)
+      for (long j = 0; j < 12; ++j)
+        for (long k = 0; k < 12; ++k) {
+          const Index n{i, j, k};
+          neither += !in_fluid.count(n) && !in_boundary.count(n);
+          both += in_fluid.count(n) && in_boundary.count(n);
+        }
+    EXPECT_EQ(neither, 0u) << "clearance " << clearance << " dr";
+    EXPECT_EQ(both, 0u) << "clearance " << clearance << " dr";
+    std::printf("clearance %.2f dr: %zu fluid, %zu boundary particles, %zu of the box's in front of it\n",
+                clearance, fluid.positions.size(), ps.size(), front);
+  }
 }
 
 TEST(WallLattice, RefusesALayerSpacingOffTheLattice) {

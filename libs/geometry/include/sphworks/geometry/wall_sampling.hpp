@@ -45,8 +45,10 @@ enum class WallVolumeRule { EndCorrected, HalfSlab, Slab };
 /// Where a body's boundary particles sit. Surface: the wall layer ON the surface and layers
 /// offset along the normals (above; made for the dynamic boundary). Lattice: the fluid
 /// lattice continued into the solid (the dummy particles of Adami et al. 2012): every node
-/// origin + (i + 1/2) dr behind the surface within (N + 1) dr of it, unit volumes dr^3; nodes
-/// less than dr deep are wall particles (flag::kBehindSurface), the others fictitious with
+/// origin + (i + 1/2) dr behind the surface within (N + 1) dr of it, and those in front of it
+/// within the fluid's clearance (WallOptions::fluid_clearance_dr: stage 1 leaves them out of the
+/// fluid), unit volumes dr^3; nodes less than dr deep are wall particles
+/// (flag::kBehindSurface), the others fictitious with
 /// parent the wall node k dr along their normal (flag::kFill with the nearest wall particle
 /// where there is none: behind edges and corners). There `Sum V_b grad W_ab` vanishes for
 /// fluid next to the wall, so a hydrostatic field is in equilibrium (docs/walls.md).
@@ -69,6 +71,10 @@ struct WallOptions {
   double merge_distance_dr = 0.5;
   double fill_distance_dr = 0.75;   ///< a fill candidate needs this clearance from the body's particles
   double curved_radius_dr = 0.85;  ///< Poisson-disk radius on curved regions
+  /// The fluid's clearance from solid surfaces in dr (the case's lattice.clearance): a
+  /// lattice-layout body also takes the lattice nodes in front of its surface that close,
+  /// which stage 1 leaves out of the fluid, so that fluid and boundary fill the lattice.
+  double fluid_clearance_dr = 0.25;
   WallVolumeRule volume_rule = WallVolumeRule::EndCorrected;
   std::uint64_t seed = 20100101;   ///< Poisson-disk sampling seed (results depend on nothing else)
 };
