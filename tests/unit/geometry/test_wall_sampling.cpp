@@ -227,6 +227,18 @@ TEST(WallSampling, PeriodicChannelIsContinuousAcrossTheSeam) {
   }
   check_completeness(pos, vol, face_pts, dr, L, "periodic channel seam, faces", true);
   check_completeness(pos, vol, edge_pts, dr, L, "periodic channel seam, edges", true);
+  // The same channel in the lattice layout: complete across the seam for every preset kernel,
+  // cubic alpha 1 and Wendland 1.5 included (docs/walls.md "Lattice layout").
+  g::WallBodySpec lattice{"channel", 0, io::FluidSide::Inside, 3, 0.0};
+  lattice.layout = g::WallLayout::Lattice;
+  g::WallReport lattice_rep;
+  const auto pl = g::generate_walls(s, {lattice}, o, lattice_rep);
+  std::vector<Vec3> lpos(pl.position);
+  std::vector<double> lvol(pl.volume);
+  lpos.insert(lpos.end(), pos.begin() + static_cast<std::ptrdiff_t>(ps.size()), pos.end());
+  lvol.insert(lvol.end(), vol.begin() + static_cast<std::ptrdiff_t>(ps.size()), vol.end());
+  check_completeness(lpos, lvol, face_pts, dr, L, "periodic channel seam, lattice layout, faces", true, 0.97, 1.03, true, true);
+  check_completeness(lpos, lvol, edge_pts, dr, L, "periodic channel seam, lattice layout, edges", true, 0.97, 1.03, true, true);
 }
 
 TEST(WallSampling, DemTerrainOneLayerAtTwoDr) {
