@@ -163,6 +163,16 @@ TEST(WallSampling, SphericLargestHole) {
   }
   std::printf("largest hole: faces %.3f dr; overall (edges, corners) %.3f dr at (%.4f, %.4f, %.4f)\n",
               worst_face / kDr, worst / kDr, worst_at.x(), worst_at.y(), worst_at.z());
+  // Centres at any depth within the layers behind the tank's floor, away from its edges: the
+  // item's "within the layer thickness" read literally. Between two layers the wall lattice and
+  // its offsets are simple cubic, whose cube-centre holes have radius sqrt(3)/2 dr (docs/walls.md).
+  double worst_between = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const Vec3 x(0.5 + 2.2 * U(rng), 0.2 + 0.6 * U(rng), -3 * kDr * U(rng));
+    worst_between = std::max(worst_between, bins.nearest(x, 3 * kDr));
+  }
+  std::printf("largest hole at any depth within the layers behind the floor: %.3f dr\n", worst_between / kDr);
+  EXPECT_LE(worst_between, (std::sqrt(3.0) / 2 + 0.01) * kDr);
   EXPECT_LE(worst_face, 0.75 * kDr);
   // Measured 0.831 dr (was 0.94 dr before the right-angle wedge fill). Not 0.75 dr: the
   // wedge grid, like the face layers, is simple cubic, whose cube-centre holes are
