@@ -27,7 +27,10 @@ namespace fs = std::filesystem;
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A landing particle moves into the terrain at more than this angle (water that has landed and
-// runs along the terrain moves at ~0°).
+// runs along the terrain moves at ~0°), and falls at more than this angle below the horizontal:
+// water that has landed and runs down a valley meets the outer bank of each bend head-on, into
+// the terrain but level or climbing (it pulled the spillway's landing point 2-3 m downstream,
+// docs/post.md "jet").
 const double kArrivalSine = std::sin(10.0 * std::numbers::pi / 180.0);
 }  // namespace
 
@@ -144,7 +147,7 @@ JetResult analyse_jet(const ParticleSet& ps, const JetFrame& f, const Terrain& t
     }
     const Vec3& u = ps.velocity[i];
     const double un = u.dot(n);
-    if (!(un < -kArrivalSine * u.norm())) continue;
+    if (!(un < -kArrivalSine * u.norm()) || !(u.dot(f.up) < -kArrivalSine * u.norm())) continue;
     const Vec3 hit = x + u * (std::max(height, 0.0) / -un);
     impact.push_back(hit);
     impact2.emplace_back((hit - f.lip).dot(f.axis), (hit - f.lip).dot(lateral));

@@ -147,3 +147,33 @@ TEST(JetAcceptance, NoLandingWithoutTerrainBelow) {
   EXPECT_TRUE(std::isnan(r.landing.throw_distance));
   EXPECT_GT(r.centreline.size(), 20u);
 }
+
+// Water that has landed and runs on meets a bank (a valley's bend): it moves into the terrain
+// but level, so it is not a landing; only the falling jet is (the landing point stays on the
+// parabola's, within 1 dr). Before the falling criterion these particles pulled it downstream.
+TEST(JetAcceptance, RunoffMeetingABankIsNoLanding) {
+  const double dr = 0.05, V = 6.0, z0 = 2.0;
+  auto c = ballistic_cloud(V, 0.0, z0, dr);
+  const double xb = c.x_land + 1.5;  // the foot of a 45° bank
+  TriangleMesh m;
+  m.vertices = {{-1, -2, 0}, {xb, -2, 0}, {xb, 2, 0}, {-1, 2, 0}, {xb + 3, -2, 3}, {xb + 3, 2, 3}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 4, 5}, {1, 5, 2}};
+  std::size_t bank = 0;
+  for (int a = -1; a <= 1; ++a)
+    for (int k = 0; k < 20; ++k) {  // runoff climbing onto the bank, level, a spacing above it
+      const double x = xb + (k + 0.5) * dr;
+      const std::size_t n = c.ps.size();
+      c.ps.resize(n + 1);
+      c.ps.id[n] = n;
+      c.ps.kind[n] = Kind::Fluid;
+      c.ps.position[n] = Vec3(x, a * dr, (x - xb) + dr * std::sqrt(2.0));
+      c.ps.velocity[n] = Vec3(V, 0, 0);
+      c.ps.body[n] = -1;
+      ++bank;
+    }
+  c.ps.set_owned(c.ps.size());
+  const auto f = post::jet_frame(Vec3(0, 0, z0), Vec3(1, 0, 0), Vec3(0, 0, -kG), 2 * dr, 3 * dr);
+  const auto r = post::analyse_jet(c.ps, f, post::Terrain(m), 0, true);
+  ASSERT_GT(r.landing.count, 9u);
+  EXPECT_NEAR(r.landing.throw_distance, c.x_land, dr) << bank << " runoff particles at the bank";
+}
