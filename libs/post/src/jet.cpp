@@ -146,8 +146,8 @@ JetResult analyse_jet(const ParticleSet& ps, const JetFrame& f, const Terrain& t
       continue;
     }
     const Vec3& u = ps.velocity[i];
-    const double un = u.dot(n);
-    if (!(un < -kArrivalSine * u.norm()) || !(u.dot(f.up) < -kArrivalSine * u.norm())) continue;
+    const double un = u.dot(n), least = kArrivalSine * u.norm();
+    if (!(un < -least) || !(u.dot(f.up) < -least)) continue;
     const Vec3 hit = x + u * (std::max(height, 0.0) / -un);
     impact.push_back(hit);
     impact2.emplace_back((hit - f.lip).dot(f.axis), (hit - f.lip).dot(lateral));
