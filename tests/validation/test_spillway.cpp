@@ -1,15 +1,17 @@
 // The ski-jump spillway against the ballistic range (issue 9, `long`; docs/validation.md
-// "long: the spillway's jet"): cases/spillway at its `coarse` resolution, swept over lip angles
-// of 20°, 30° and 40° by sph-run. In each run the jet leaves the bucket and lands in the
-// valley, its throw distance (sph-post jet) is within 15 % of the ballistic range from that
-// run's mean lip velocity, lip angle and drop height, and the three distances are in the
-// ballistic order. The quasi-steady window's head varies by at most 2 % (sph-post summary), and
-// the discharge coefficient there is printed for docs/validation.md.
+// "long: the spillway's jet"): cases/spillway's design flood (`flood`: `coarse`'s spacing, a
+// head of 4.5 m, a 10 m bucket), swept over lip angles of 20°, 30° and 40° by sph-run. In each
+// run the jet leaves the bucket and lands in the valley; in the quasi-steady window (sph-post
+// summary: the head over the crest within 2 %) its throw distance (sph-post jet) is within 15 %
+// of the ballistic range from that run's mean lip velocity, lip angle and drop height, and the
+// three distances are in the ballistic order. The discharge coefficient there is printed for
+// docs/validation.md.
 #include "csv_table.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -34,28 +36,41 @@ double mean_finite(const std::vector<double>& v) {
   return n ? s / n : std::nan("");
 }
 
-// The run's jet: throw distance, landing height and lip speed over the snapshots with a
-// landing, from post/jet_lip.csv and post/jet_lip_centreline.csv (the first bin past the lip).
+// The run's jet: throw distance, landing height and lip speed over the snapshots of the
+// quasi-steady window with a landing (all snapshots with one if the run has no window; the
+// head's check then fails), from post/summary.csv, post/jet_lip.csv and
+// post/jet_lip_centreline.csv (the first bin past the lip).
 JetRun measure(const fs::path& run, double lip_angle, double lip_z) {
   JetRun r;
   r.lip_angle = lip_angle;
+  const auto summary = sphworks::test::read_csv_table(run / "post/summary.csv");
+  const auto value = [&](const char* column) {
+    return summary.rows.empty() ? std::nan("") : summary.rows[0][summary.column(column)];
+  };
+  r.cd = value("discharge coefficient [-]");
+  r.head_variation = value("head variation [%]");
+  const double from = value("window from [s]"), to = value("window to [s]");
+  const bool window = std::isfinite(from) && std::isfinite(to);
   const auto jet = sphworks::test::read_csv_table(run / "post/jet_lip.csv");
   const int d = jet.column("throw distance [m]"), lz = jet.column("landing z [m]");
   std::vector<double> dist, land_z, landed_times;
   for (const auto& row : jet.rows)
-    if (std::isfinite(row[d])) {
+    if (std::isfinite(row[d]) && (!window || (row[1] >= from && row[1] <= to))) {
       dist.push_back(row[d]);
       land_z.push_back(row[lz]);
       landed_times.push_back(row[1]);
     }
-  EXPECT_GE(dist.size(), 5u) << run << ": the jet did not land in the valley";
+  EXPECT_GE(dist.size(), 5u) << run << ": the jet did not land in the valley"
+                            << (window ? " in the quasi-steady window" : "");
   r.throw_distance = mean_finite(dist);
   const auto cl = sphworks::test::read_csv_table(run / "post/jet_lip_centreline.csv");
   const int s = cl.column("s [m]"), u = cl.column("u [m/s]"), v = cl.column("v [m/s]"),
             w = cl.column("w [m/s]");
   std::map<double, std::pair<double, std::vector<double>>> first_bin;  // time -> (s, speed)
   for (const auto& row : cl.rows) {
-    if (landed_times.empty() || row[1] < landed_times.front() || row[s] < 0) continue;
+    if (std::find(landed_times.begin(), landed_times.end(), row[1]) == landed_times.end() ||
+        row[s] < 0)
+      continue;
     auto& [s0, speed] = first_bin.try_emplace(row[1], 1e300, std::vector<double>{}).first->second;
     if (row[s] < s0) {
       s0 = row[s];
@@ -68,11 +83,8 @@ JetRun measure(const fs::path& run, double lip_angle, double lip_z) {
   const double drop = lip_z - mean_finite(land_z);
   r.ballistic = U * std::cos(th) *
                 (U * std::sin(th) + std::sqrt(U * U * std::sin(th) * std::sin(th) + 2 * g * drop)) / g;
-  const auto summary = sphworks::test::read_csv_table(run / "post/summary.csv");
-  r.cd = summary.rows.empty() ? std::nan("") : summary.rows[0][summary.column("discharge coefficient [-]")];
-  r.head_variation =
-      summary.rows.empty() ? std::nan("") : summary.rows[0][summary.column("head variation [%]")];
-  std::cout << "[ spillway ] lip " << lip_angle << " deg: lip speed " << U << " m/s, drop " << drop
+  std::cout << "[ spillway ] lip " << lip_angle << " deg: window " << from << "-" << to << " s ("
+            << dist.size() << " snapshots with a landing), lip speed " << U << " m/s, drop " << drop
             << " m, throw " << r.throw_distance << " m against the ballistic " << r.ballistic
             << " m (" << 100 * (r.throw_distance / r.ballistic - 1) << " %); C_d " << r.cd
             << ", head variation " << r.head_variation << " %\n";
@@ -85,17 +97,18 @@ TEST(SpillwayLong, JetsLandAtTheBallisticRangeInTheBallisticOrder) {
   const fs::path dir = sphworks::test::scratch_dir();
   const fs::path case_file = sphworks::test::source_dir() / "cases/spillway/case.toml";
   const auto r = sphworks::test::run(quote(sphworks::test::app("sph-run")) + " " + quote(case_file) +
-                                     " --variant coarse --run-dir " + quote(dir) +
+                                     " --variant flood --run-dir " + quote(dir) +
                                      " --sweep geometry.spillway.lip_angle=20,30,40 -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  // The lip's elevation for each angle: the own frame's lip z plus the translate's 491.1 m
-  // (docs/spillway.md; the unit test Spillway.* checks the profile itself).
+  // The lip's elevation for each angle: the own frame's lip z plus the translate's 491.1 m, from
+  // the flood's crest height 4 m, 35° chute 5.45 m long and 10 m bucket (docs/spillway.md; the
+  // unit test Spillway.* checks the profile itself).
+  const double crest = 4, chute = 5.45, radius = 10, slope = 35 * M_PI / 180;
   std::vector<JetRun> runs;
   for (double a : {20.0, 30.0, 40.0}) {
-    const double tc = 35 * M_PI / 180, tl = a * M_PI / 180;
-    const double centre_z = 4 - 12 * std::sin(tc) + 5 * std::cos(tc);
+    const double centre_z = crest - chute * std::sin(slope) + radius * std::cos(slope);
     runs.push_back(measure(dir / ("lip_angle=" + std::to_string(static_cast<int>(a))), a,
-                           491.1 + centre_z - 5 * std::cos(tl)));
+                           491.1 + centre_z - radius * std::cos(a * M_PI / 180)));
   }
   for (const auto& j : runs) {
     EXPECT_NEAR(j.throw_distance, j.ballistic, 0.15 * j.ballistic) << "lip " << j.lip_angle;

@@ -32,6 +32,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // the terrain but level or climbing (it pulled the spillway's landing point 2-3 m downstream,
 // docs/post.md "jet").
 const double kArrivalSine = std::sin(10.0 * std::numbers::pi / 180.0);
+// A landing particle also carries at least the lip's elevation as energy head z + |u|^2 / 2g:
+// in free flight the jet keeps the lip's z + U^2 / 2g, while water thrown up where the jet lands
+// and falling back further downstream has lost most of it (the spillway's design flood: jet
+// particles at 493+ m against a lip at 488 m, the splash at 482-488 m, which pulled the landing
+// point 5-10 m downstream, docs/post.md "jet").
 }  // namespace
 
 Lip lip_from_case(const io::CaseConfig& cfg, const std::string& name) {
@@ -105,6 +110,7 @@ JetFrame jet_frame(const Vec3& lip, const Vec3& direction, const Vec3& gravity, 
   f.axis = a.normalized();
   f.bin = bin;
   f.band = band;
+  f.g = gravity.norm();
   return f;
 }
 
@@ -129,6 +135,7 @@ JetResult analyse_jet(const ParticleSet& ps, const JetFrame& f, const Terrain& t
                       int terrain_body, bool has_pressure) {
   JetResult r;
   const Vec3 lateral = f.up.cross(f.axis);
+  const double lip_head = f.lip.dot(f.up);
   std::map<long, std::vector<std::size_t>> bins;
   std::vector<Vec3> impact;
   std::vector<Eigen::Vector2d> impact2;
@@ -148,6 +155,7 @@ JetResult analyse_jet(const ParticleSet& ps, const JetFrame& f, const Terrain& t
     const Vec3& u = ps.velocity[i];
     const double un = u.dot(n), least = kArrivalSine * u.norm();
     if (!(un < -least) || !(u.dot(f.up) < -least)) continue;
+    if (x.dot(f.up) + u.squaredNorm() / (2 * f.g) < lip_head) continue;
     const Vec3 hit = x + u * (std::max(height, 0.0) / -un);
     impact.push_back(hit);
     impact2.emplace_back((hit - f.lip).dot(f.axis), (hit - f.lip).dot(lateral));

@@ -1,6 +1,6 @@
 // The jet: lip, frame, and the acceptance test, a synthetic ballistic particle cloud made here
 // (known launch speed and angle, flat terrain): landing point and throw distance within 1 dr of
-// the ballistic answer.
+// the ballistic answer; runoff meeting a bank and splash falling back are no landing.
 #include "sphworks/core/error.hpp"
 #include "sphworks/geometry/convex_hull.hpp"
 #include "sphworks/post/jet.hpp"
@@ -176,4 +176,33 @@ TEST(JetAcceptance, RunoffMeetingABankIsNoLanding) {
   const auto r = post::analyse_jet(c.ps, f, post::Terrain(m), 0, true);
   ASSERT_GT(r.landing.count, 9u);
   EXPECT_NEAR(r.landing.throw_distance, c.x_land, dr) << bank << " runoff particles at the bank";
+}
+
+// Water thrown up where the jet lands falls back further downstream, into the terrain and
+// falling like the jet, but with little of its energy: z + |u|^2 / 2g below the lip's
+// elevation, while the jet keeps the lip's z + U^2 / 2g. It is no landing; the landing point
+// stays on the parabola's.
+TEST(JetAcceptance, SplashFallingBackIsNoLanding) {
+  const double dr = 0.05, V = 6.0, z0 = 2.0, theta = 30 * std::numbers::pi / 180;
+  auto c = ballistic_cloud(V, theta, z0, dr);
+  std::size_t splash = 0;
+  for (int a = -1; a <= 1; ++a)
+    for (int k = 0; k < 30; ++k) {  // 2-3.5 m past the landing, 1 dr up, falling at 3.6 m/s
+      const std::size_t n = c.ps.size();
+      c.ps.resize(n + 1);
+      c.ps.id[n] = n;
+      c.ps.kind[n] = Kind::Fluid;
+      c.ps.position[n] = Vec3(c.x_land + 2 + k * dr, a * dr, dr);
+      c.ps.velocity[n] = Vec3(2, 0, -3);
+      c.ps.body[n] = -1;
+      ++splash;
+    }
+  c.ps.set_owned(c.ps.size());
+  const double splash_head = dr + 13.0 / (2 * kG);
+  ASSERT_LT(splash_head, z0);  // the case the criterion is for
+  const auto f = post::jet_frame(Vec3(0, 0, z0), Vec3(std::cos(theta), 0, std::sin(theta)),
+                                 Vec3(0, 0, -kG), 2 * dr, 3 * dr);
+  const auto r = post::analyse_jet(c.ps, f, post::Terrain(flat(-1, 12, -2, 2)), 0, true);
+  ASSERT_GT(r.landing.count, 9u);
+  EXPECT_NEAR(r.landing.throw_distance, c.x_land, dr) << splash << " splash particles";
 }

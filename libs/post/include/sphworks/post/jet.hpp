@@ -62,6 +62,7 @@ Vec3 launch_point(const std::vector<Vec3>& points);
 struct JetFrame {
   Vec3 lip = Vec3::Zero(), axis = Vec3::UnitX(), up = Vec3::UnitZ();
   double bin = 0, band = 0;  ///< m
+  double g = 9.81;           ///< gravity's magnitude, m/s^2 (the particles' energy head)
 };
 /// InputError when the direction is (nearly) vertical or zero, or gravity is zero.
 JetFrame jet_frame(const Vec3& lip, const Vec3& direction, const Vec3& gravity, double bin,
