@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 
@@ -93,13 +94,19 @@ JetRun measure(const fs::path& run, double lip_angle, double lip_z) {
 
 }  // namespace
 
+// SPHWORKS_SPILLWAY_SWEEP=DIR measures a sweep already run into DIR (by the same sph-run
+// command with --run-dir DIR, e.g. over several sessions with frozen binaries, docs/validation.md)
+// instead of running one here.
 TEST(SpillwayLong, JetsLandAtTheBallisticRangeInTheBallisticOrder) {
-  const fs::path dir = sphworks::test::scratch_dir();
-  const fs::path case_file = sphworks::test::source_dir() / "cases/spillway/case.toml";
-  const auto r = sphworks::test::run(quote(sphworks::test::app("sph-run")) + " " + quote(case_file) +
-                                     " --variant flood --run-dir " + quote(dir) +
-                                     " --sweep geometry.spillway.lip_angle=20,30,40 -q");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const char* given = std::getenv("SPHWORKS_SPILLWAY_SWEEP");
+  const fs::path dir = given && *given ? fs::path(given) : sphworks::test::scratch_dir();
+  if (!(given && *given)) {
+    const fs::path case_file = sphworks::test::source_dir() / "cases/spillway/case.toml";
+    const auto r = sphworks::test::run(quote(sphworks::test::app("sph-run")) + " " +
+                                       quote(case_file) + " --variant flood --run-dir " +
+                                       quote(dir) + " --sweep geometry.spillway.lip_angle=20,30,40 -q");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
   // The lip's elevation for each angle: the own frame's lip z plus the translate's 491.1 m, from
   // the flood's crest height 4 m, 35° chute 5.45 m long and 10 m bucket (docs/spillway.md; the
   // unit test Spillway.* checks the profile itself).
