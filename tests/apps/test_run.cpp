@@ -230,6 +230,22 @@ TEST(SphRun, SweepRunsEveryValueInItsFolderAndTabulatesThem) {
   EXPECT_NE(table.find("\"[0.3,0.3,0.45]\""), std::string::npos) << table;
 }
 
+// SIGTERM during a sweep's first point stops the sweep there: the later points are not run,
+// and the table has the interrupted point only (with its exit status).
+TEST(SphRun, InterruptedSweepStopsAndTabulatesOnlyWhatRan) {
+  const fs::path dir = sphworks::test::scratch_dir() / "sweep";
+  EXPECT_EQ(run_and_stop(sph_run(dir, "--variant ci --set solver.threads=1 "
+                                       "--sweep solver.t_end=0.2,0.15",
+                                 kSpillway),
+                         dir / "t_end=0.2", Stop::TermRun),
+            143);
+  EXPECT_EQ(manifest(dir / "t_end=0.2")["status"], "interrupted");
+  EXPECT_FALSE(fs::exists(dir / "t_end=0.15"));
+  const std::string table = sphworks::test::read_text(dir / "summary.csv");
+  EXPECT_EQ(sphworks::test::count_lines(table), 2) << table;
+  EXPECT_NE(table.find("t_end=0.2,0.2,143,"), std::string::npos) << table;
+}
+
 TEST(SphRun, RefusesBadInputInOneLineAndKeepsTheManifest) {
   const fs::path dir = sphworks::test::scratch_dir() / "run";
   fs::create_directories(dir);
