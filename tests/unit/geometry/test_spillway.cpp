@@ -129,3 +129,21 @@ TEST(Spillway, LandmarksOfTheShippedCaseAreInItsFrame) {
   EXPECT_GT(steeper.lip[0].x(), m.lip[0].x());  // the arc goes on further
   EXPECT_GT(steeper.lip[0].z(), m.lip[0].z());
 }
+
+// The bucket's pressure probe of every shipped variant sits on the bottom of that variant's
+// bucket (the flood's 10 m bucket moves it: the default position is inside its solid), and the
+// flood keeps the 30° lip where the default has it.
+TEST(Spillway, EveryVariantsBucketProbeIsOnItsBucketsBottom) {
+  const fs::path file = test::source_dir() / "cases/spillway/case.toml";
+  for (const char* v : {"ci", "coarse", "flood", "paper", "model"}) {
+    const auto c = io::CaseConfig::load(file, v);
+    const auto m = spillway_landmarks(c, "spillway");
+    const Vec3 probe = c.vec3("probes.bucket.position");
+    EXPECT_NEAR(probe.x(), m.bucket_bottom.x(), 0.05 * c.real("lattice.dr")) << v;
+    EXPECT_NEAR(probe.z(), m.bucket_bottom.z(), 0.05 * c.real("lattice.dr")) << v;
+    EXPECT_NEAR(probe.y(), 0.5 * (m.lip[0].y() + m.lip[1].y()), 1e-9) << v;
+  }
+  const auto flood = spillway_landmarks(io::CaseConfig::load(file, "flood"), "spillway");
+  EXPECT_NEAR(flood.lip[0].x(), 912002.0, 0.01);
+  EXPECT_NEAR(flood.lip[0].z(), 491.51, 0.01);
+}
