@@ -3,15 +3,16 @@
 // head of 4.5 m, a 10 m bucket), swept over lip angles of 20°, 30° and 40° by sph-run. In each
 // run the jet leaves the bucket and lands in the valley; in the quasi-steady window (sph-post
 // summary: the head over the crest within 2 %) its throw distance (sph-post jet) is within 15 %
-// of the ballistic range from that run's mean lip velocity, lip angle and drop height, and the
-// three distances are in the ballistic order. The discharge coefficient there is printed for
-// docs/validation.md.
+// of the ballistic range from that run's mean lip velocity, lip angle and drop height (of the
+// jet's centroid at the lip), and the three distances are in the ballistic order. The discharge
+// coefficient there is printed for docs/validation.md.
 #include "csv_table.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -37,9 +38,9 @@ double mean_finite(const std::vector<double>& v) {
   return n ? s / n : std::nan("");
 }
 
-// The run's jet: throw distance, landing height and lip speed over the snapshots of the
-// quasi-steady window with a landing (all snapshots with one if the run has no window; the
-// head's check then fails), from post/summary.csv, post/jet_lip.csv and
+// The run's jet: throw distance, landing height, lip speed and launch height over the
+// snapshots of the quasi-steady window with a landing (all snapshots with one if the run has no
+// window; the head's check then fails), from post/summary.csv, post/jet_lip.csv and
 // post/jet_lip_centreline.csv (the first bin past the lip).
 JetRun measure(const fs::path& run, double lip_angle, double lip_z) {
   JetRun r;
@@ -67,28 +68,40 @@ JetRun measure(const fs::path& run, double lip_angle, double lip_z) {
   const auto cl = sphworks::test::read_csv_table(run / "post/jet_lip_centreline.csv");
   const int s = cl.column("s [m]"), u = cl.column("u [m/s]"), v = cl.column("v [m/s]"),
             w = cl.column("w [m/s]");
-  std::map<double, std::pair<double, std::vector<double>>> first_bin;  // time -> (s, speed)
+  // Per snapshot the first bin past the lip: (s, speed, centroid z).
+  std::map<double, std::array<double, 3>> first_bin;
+  const int z = cl.column("z [m]");
   for (const auto& row : cl.rows) {
     if (std::find(landed_times.begin(), landed_times.end(), row[1]) == landed_times.end() ||
         row[s] < 0)
       continue;
-    auto& [s0, speed] = first_bin.try_emplace(row[1], 1e300, std::vector<double>{}).first->second;
-    if (row[s] < s0) {
-      s0 = row[s];
-      speed = {std::sqrt(row[u] * row[u] + row[v] * row[v] + row[w] * row[w])};
-    }
+    auto& b = first_bin.try_emplace(row[1], std::array<double, 3>{1e300, 0, 0}).first->second;
+    if (row[s] < b[0])
+      b = {row[s], std::sqrt(row[u] * row[u] + row[v] * row[v] + row[w] * row[w]), row[z]};
   }
-  std::vector<double> speeds;
-  for (const auto& [t, e] : first_bin) speeds.push_back(e.second.front());
+  std::vector<double> speeds, heights;
+  for (const auto& [t, b] : first_bin) {
+    speeds.push_back(b[1]);
+    heights.push_back(b[2]);
+  }
   const double U = mean_finite(speeds), g = 9.81, th = lip_angle * M_PI / 180;
-  const double drop = lip_z - mean_finite(land_z);
-  r.ballistic = U * std::cos(th) *
-                (U * std::sin(th) + std::sqrt(U * U * std::sin(th) * std::sin(th) + 2 * g * drop)) / g;
+  const auto range = [&](double drop) {
+    return U * std::cos(th) *
+           (U * std::sin(th) + std::sqrt(U * U * std::sin(th) * std::sin(th) + 2 * g * drop)) / g;
+  };
+  // The jet is 1.5-2 m thick at the lip: its particles' mean landing point is that of the
+  // sheet's centroid, which leaves from the first bin's centroid, not from the lip's edge (the
+  // sheet's underside). The drop is the centroid's; the edge's range is printed beside it.
+  const double drop = mean_finite(heights) - mean_finite(land_z);
+  r.ballistic = range(drop);
+  const double edge = range(lip_z - mean_finite(land_z));
   std::cout << "[ spillway ] lip " << lip_angle << " deg: window " << from << "-" << to << " s ("
             << dist.size() << " snapshots with a landing), lip speed " << U << " m/s, drop " << drop
-            << " m, throw " << r.throw_distance << " m against the ballistic " << r.ballistic
-            << " m (" << 100 * (r.throw_distance / r.ballistic - 1) << " %); C_d " << r.cd
-            << ", head variation " << r.head_variation << " %\n";
+            << " m (centroid), throw " << r.throw_distance << " m against the ballistic "
+            << r.ballistic << " m (" << 100 * (r.throw_distance / r.ballistic - 1)
+            << " %; from the lip's edge " << edge << " m, "
+            << 100 * (r.throw_distance / edge - 1) << " %); C_d " << r.cd << ", head variation "
+            << r.head_variation << " %\n";
   return r;
 }
 

@@ -136,6 +136,18 @@ JetResult analyse_jet(const ParticleSet& ps, const JetFrame& f, const Terrain& t
   JetResult r;
   const Vec3 lateral = f.up.cross(f.axis);
   const double lip_head = f.lip.dot(f.up);
+  const auto spent = [&](std::size_t i) {
+    return ps.position[i].dot(f.up) + ps.velocity[i].squaredNorm() / (2 * f.g) < lip_head;
+  };
+  const auto column = [&](const Vec3& x) {
+    return std::pair{static_cast<long>(std::floor((x - f.lip).dot(f.axis) / f.bin)),
+                     static_cast<long>(std::floor((x - f.lip).dot(lateral) / f.bin))};
+  };
+  std::map<std::pair<long, long>, double> depth;  // the spent water's, per column
+  if (f.particle_volume > 0)
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.kind[i] == Kind::Fluid && (ps.position[i] - f.lip).dot(f.axis) > 0 && spent(i))
+        depth[column(ps.position[i])] += f.particle_volume / (f.bin * f.bin);
   std::map<long, std::vector<std::size_t>> bins;
   std::vector<Vec3> impact;
   std::vector<Eigen::Vector2d> impact2;
@@ -147,15 +159,15 @@ JetResult analyse_jet(const ParticleSet& ps, const JetFrame& f, const Terrain& t
     if (!(s > 0)) continue;
     ++r.downstream;
     Vec3 n;
-    const double height = terrain.height(x, n);
+    double height = terrain.height(x, n);
+    if (const auto d = depth.find(column(x)); d != depth.end()) height -= d->second;
     if (height > f.band) {
-      bins[static_cast<long>(std::floor(s / f.bin))].push_back(i);
+      if (!spent(i)) bins[static_cast<long>(std::floor(s / f.bin))].push_back(i);
       continue;
     }
     const Vec3& u = ps.velocity[i];
     const double un = u.dot(n), least = kArrivalSine * u.norm();
-    if (!(un < -least) || !(u.dot(f.up) < -least)) continue;
-    if (x.dot(f.up) + u.squaredNorm() / (2 * f.g) < lip_head) continue;
+    if (!(un < -least) || !(u.dot(f.up) < -least) || spent(i)) continue;
     const Vec3 hit = x + u * (std::max(height, 0.0) / -un);
     impact.push_back(hit);
     impact2.emplace_back((hit - f.lip).dot(f.axis), (hit - f.lip).dot(lateral));
@@ -285,8 +297,9 @@ JetReport jet(const fs::path& run_dir, const JetOptions& opt, Log& log) {
     throw InputError(input_message(snaps.front().path.string(), "attribute 'dr'",
                                    "is not positive", "regenerate the run's files"));
   const Vec3 origin = surfaces.local_origin;
-  const JetFrame frame = jet_frame(launch_point(opt.lip.points) - origin, opt.lip.direction,
-                                   opt.gravity, opt.lip.bin_dr * dr, opt.lip.band_dr * dr);
+  JetFrame frame = jet_frame(launch_point(opt.lip.points) - origin, opt.lip.direction,
+                             opt.gravity, opt.lip.bin_dr * dr, opt.lip.band_dr * dr);
+  frame.particle_volume = dr * dr * dr;
   const Terrain terrain(surfaces.bodies[static_cast<std::size_t>(body)].mesh);
   log.info("jet '", opt.lip.name, "': lip at (", (frame.lip + origin).transpose(), "), axis (",
            frame.axis.transpose(), "), terrain '", surfaces.bodies[static_cast<std::size_t>(body)].name,

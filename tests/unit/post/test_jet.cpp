@@ -206,3 +206,36 @@ TEST(JetAcceptance, SplashFallingBackIsNoLanding) {
   ASSERT_GT(r.landing.count, 9u);
   EXPECT_NEAR(r.landing.throw_distance, c.x_land, dr) << splash << " splash particles";
 }
+
+// A pool of spent water (at rest) 0.3 m deep over the terrain around the landing: the jet meets
+// the pool's surface, where the parabola reaches z = 0.3 m, not the terrain under it (the jet's
+// particles below the surface have given their energy to the pool and are part of it).
+TEST(JetAcceptance, JetLandsOnThePoolNotTheTerrainUnderIt) {
+  const double dr = 0.05, V = 6.0, z0 = 2.0, theta = 30 * std::numbers::pi / 180, depth = 0.3;
+  auto c = ballistic_cloud(V, theta, z0, dr);
+  for (std::size_t i = 0; i < c.ps.size(); ++i)  // jet below the surface: stopped in the pool
+    if (c.ps.kind[i] == Kind::Fluid && c.ps.position[i].z() < depth)
+      c.ps.velocity[i] = Vec3::Zero();
+  for (int a = -6; a < 6; ++a)      // the pool: 0.3 m (6 layers) over x = 3-8 m, y = -0.3-0.3 m
+    for (int k = 0; k < 100; ++k)
+      for (int l = 0; l < 6; ++l) {
+        const std::size_t n = c.ps.size();
+        c.ps.resize(n + 1);
+        c.ps.id[n] = n;
+        c.ps.kind[n] = Kind::Fluid;
+        c.ps.position[n] = Vec3(3 + (k + 0.5) * dr, (a + 0.5) * dr, (l + 0.5) * dr);
+        c.ps.velocity[n] = Vec3::Zero();
+        c.ps.body[n] = -1;
+      }
+  c.ps.set_owned(c.ps.size());
+  const double vx = V * std::cos(theta), vz = V * std::sin(theta);
+  const double x_pool = vx * (vz + std::sqrt(vz * vz + 2 * kG * (z0 - depth))) / kG;
+  auto f = post::jet_frame(Vec3(0, 0, z0), Vec3(std::cos(theta), 0, std::sin(theta)),
+                           Vec3(0, 0, -kG), 2 * dr, 3 * dr);
+  f.particle_volume = dr * dr * dr;
+  const auto r = post::analyse_jet(c.ps, f, post::Terrain(flat(-1, 12, -2, 2)), 0, true);
+  ASSERT_GT(r.landing.count, 9u);
+  EXPECT_NEAR(r.landing.throw_distance, x_pool, dr) << "the terrain's landing: " << c.x_land;
+  EXPECT_NEAR(r.landing.point.z(), depth, dr);
+  for (const auto& b : r.centreline) EXPECT_GT(b.centroid.z(), depth) << b.s;  // not the pool
+}

@@ -15,8 +15,15 @@
 // in the vertical plane of t, width along t x n, each sqrt(12) times the standard deviation
 // (the exact thickness of a uniformly filled slab; 3 particle layers at dr give ~3 dr).
 //
-// Landing zone. The particles within `band` (default 3 dr) above the terrain that move into it
-// (u·n_terrain < -sin 10° |u|: water that has landed and flows along the terrain is left out).
+// Spent water. Fluid with less energy head z + |u|^2/2g than the lip's elevation has landed (or
+// never left): it lies on the terrain as a layer whose depth per column of the (s, l) plane,
+// `bin` wide, is its particles' volume over the column's area. The jet meets that layer's top
+// before the terrain (a plunge pool, the runoff of earlier seconds): heights below count from
+// the terrain plus the column's depth, and the centreline leaves the layer out.
+//
+// Landing zone. The particles within `band` (default 3 dr) above the terrain (plus the spent
+// water) that move into it (u·n_terrain < -sin 10° |u|: water that has landed and flows along
+// the terrain is left out), fall, and are not spent.
 // Each is carried along its velocity in a straight line to the terrain plane under it: its
 // impact point x + u d/(-u·n), d its height (a falling particle at most `band` above the terrain
 // hits within a fraction of dr of that point; the particles' own positions would bias the zone
@@ -63,6 +70,8 @@ struct JetFrame {
   Vec3 lip = Vec3::Zero(), axis = Vec3::UnitX(), up = Vec3::UnitZ();
   double bin = 0, band = 0;  ///< m
   double g = 9.81;           ///< gravity's magnitude, m/s^2 (the particles' energy head)
+  /// A particle's volume, m^3 (dr^3): the spent water's depth; 0 leaves the layer out.
+  double particle_volume = 0;
 };
 /// InputError when the direction is (nearly) vertical or zero, or gravity is zero.
 JetFrame jet_frame(const Vec3& lip, const Vec3& direction, const Vec3& gravity, double bin,
