@@ -19,15 +19,16 @@
 // never left): it lies on the terrain as a layer whose depth per column of the (s, l) plane,
 // `bin` wide, is its particles' volume over the column's area. The jet meets that layer's top
 // before the terrain (a plunge pool, the runoff of earlier seconds): heights below count from
-// the terrain plus the column's depth, and the centreline leaves the layer out.
+// the terrain plus the column's depth, and the centreline leaves spent particles out.
 //
 // Landing zone. The particles within `band` (default 3 dr) above the terrain (plus the spent
 // water) that move into it (u·n_terrain < -sin 10° |u|: water that has landed and flows along
 // the terrain is left out), fall, and are not spent.
-// Each is carried along its velocity in a straight line to the terrain plane under it: its
-// impact point x + u d/(-u·n), d its height (a falling particle at most `band` above the terrain
-// hits within a fraction of dr of that point; the particles' own positions would bias the zone
-// upstream by band/(2 tan of the descent angle)). Footprint = the 2-D convex hull (seen from
+// Each is carried along its velocity in a straight line to the terrain plane under it, raised
+// by the spent water's depth: its impact point x + u d/(-u·n), d its height above that (a
+// falling particle at most `band` above the surface hits within a fraction of dr of that point;
+// the particles' own positions would bias the zone upstream by band/(2 tan of the descent
+// angle)). Footprint = the 2-D convex hull (seen from
 // above) of the impact points; landing point = their mean; throw distance = the horizontal
 // distance from the lip to the landing point; peak wall pressure = the highest pressure of the
 // terrain's wall particles inside the footprint (NaN without pressure or wall particles there),
