@@ -111,9 +111,10 @@ int run(int argc, char** argv) {
     pipeline::write_sweep_summary(sweep_dir / "summary.csv", points, results);
     // An interrupt stops the sweep: the points after it were not run (not succeeded).
     const std::size_t not_run = points.size() - results.size();
+    const std::string skipped =
+        not_run ? ", " + std::to_string(not_run) + " not run (interrupted)" : "";
     log.info("sph-run: ", results.size() - static_cast<std::size_t>(failed), " of ", points.size(),
-             " runs succeeded", not_run ? ", " + std::to_string(not_run) + " not run (interrupted)" : "",
-             "; table: ", (sweep_dir / "summary.csv").string());
+             " runs succeeded", skipped, "; table: ", (sweep_dir / "summary.csv").string());
     std::string why;
     if (pipeline::plot_sweep_summary(sweep_dir / "summary.csv", sweep_dir / "summary.png", points,
                                      why))

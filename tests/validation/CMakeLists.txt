@@ -75,7 +75,7 @@ target_compile_definitions(test_validation_open_boundaries_long PRIVATE
                            SPHWORKS_OPEN_BOUNDARIES_LONG)
 add_dependencies(test_validation_open_boundaries_long sph-mesh2particles sph-wall sph-solve)
 # The ski-jump spillway's jets against the ballistic range, three lip angles (cases/spillway
-# variant coarse through sph-run, about an hour on 2 cores): `long`.
+# variant flood through sph-run, about 2.5 hours on 2 cores): `long`.
 sphworks_test(test_validation_spillway_long SOURCES test_spillway.cpp
-  LIBS sphworks::io LABELS long TIMEOUT 36000)
+  LIBS sphworks::io sphworks::geometry LABELS long TIMEOUT 36000)
 add_dependencies(test_validation_spillway_long sph-run sph-mesh2particles sph-wall sph-solve sph-post)

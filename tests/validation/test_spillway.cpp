@@ -7,6 +7,8 @@
 // jet's centroid at the lip), and the three distances are in the ballistic order. The discharge
 // coefficient there is printed for docs/validation.md.
 #include "csv_table.hpp"
+#include "sphworks/geometry/spillway.hpp"
+#include "sphworks/io/case_file.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -113,22 +115,21 @@ JetRun measure(const fs::path& run, double lip_angle, double lip_z) {
 TEST(SpillwayLong, JetsLandAtTheBallisticRangeInTheBallisticOrder) {
   const char* given = std::getenv("SPHWORKS_SPILLWAY_SWEEP");
   const fs::path dir = given && *given ? fs::path(given) : sphworks::test::scratch_dir();
+  const fs::path case_file = sphworks::test::source_dir() / "cases/spillway/case.toml";
   if (!(given && *given)) {
-    const fs::path case_file = sphworks::test::source_dir() / "cases/spillway/case.toml";
     const auto r = sphworks::test::run(quote(sphworks::test::app("sph-run")) + " " +
                                        quote(case_file) + " --variant flood --run-dir " +
                                        quote(dir) + " --sweep geometry.spillway.lip_angle=20,30,40 -q");
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
-  // The lip's elevation for each angle: the own frame's lip z plus the translate's 491.1 m, from
-  // the flood's crest height 4 m, 35° chute 5.45 m long and 10 m bucket (docs/spillway.md; the
-  // unit test Spillway.* checks the profile itself).
-  const double crest = 4, chute = 5.45, radius = 10, slope = 35 * M_PI / 180;
+  // The lip's elevation for each angle, from the case's own shape (the landmarks sph-post's
+  // jet uses; the unit test Spillway.* checks the profile itself).
   std::vector<JetRun> runs;
-  for (double a : {20.0, 30.0, 40.0}) {
-    const double centre_z = crest - chute * std::sin(slope) + radius * std::cos(slope);
-    runs.push_back(measure(dir / ("lip_angle=" + std::to_string(static_cast<int>(a))), a,
-                           491.1 + centre_z - radius * std::cos(a * M_PI / 180)));
+  for (const int a : {20, 30, 40}) {
+    const auto shape = sphworks::io::CaseConfig::load(
+        case_file, "flood", {"geometry.spillway.lip_angle=" + std::to_string(a)});
+    runs.push_back(measure(dir / ("lip_angle=" + std::to_string(a)), a,
+                           sphworks::geometry::spillway_landmarks(shape, "spillway").lip[0].z()));
   }
   for (const auto& j : runs) {
     EXPECT_NEAR(j.throw_distance, j.ballistic, 0.15 * j.ballistic) << "lip " << j.lip_angle;

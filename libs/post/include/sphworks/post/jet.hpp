@@ -28,11 +28,11 @@
 // by the spent water's depth: its impact point x + u d/(-u·n), d its height above that (a
 // falling particle at most `band` above the surface hits within a fraction of dr of that point;
 // the particles' own positions would bias the zone upstream by band/(2 tan of the descent
-// angle)). Footprint = the 2-D convex hull (seen from
-// above) of the impact points; landing point = their mean; throw distance = the horizontal
-// distance from the lip to the landing point; peak wall pressure = the highest pressure of the
-// terrain's wall particles inside the footprint (NaN without pressure or wall particles there),
-// peak fluid pressure = that of the landing particles.
+// angle)). Footprint = the 2-D convex hull (seen from above) of the impact points; landing
+// point = their mean; throw distance = the horizontal distance from the lip to the landing
+// point; peak wall pressure = the highest pressure of the terrain's wall particles inside the
+// footprint (NaN without pressure or wall particles there), peak fluid pressure = that of the
+// landing particles.
 #include "sphworks/core/log.hpp"
 #include "sphworks/core/particle_set.hpp"
 #include "sphworks/core/triangle_mesh.hpp"
