@@ -66,9 +66,11 @@ TEST(SphWall, SphericCaseAfterStageOne) {
     }
     EXPECT_GE(w.body[i], 0);
   }
-  for (std::size_t i = 0; i < w.size(); ++i)
-    if (w.kind[i] == Kind::Fictitious)
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (w.kind[i] == Kind::Fictitious) {
       EXPECT_TRUE(wall_ids.count(static_cast<std::uint64_t>(w.parent[i]))) << "parent of " << w.id[i];
+    }
+  }
   EXPECT_GT(n_fict, 2 * n_wall);  // three layers, less what the thin box trims
   EXPECT_NE(r.output.find("tank:"), std::string::npos) << r.output;
 }
@@ -84,8 +86,11 @@ TEST(SphWall, SurfaceFromTheCommandLine) {
   ASSERT_GT(w.size(), 0u);
   // Normals point out of the block (fluid outside): away from its centre.
   const Vec3 centre(0.5, 0.3, 0.2);
-  for (std::size_t i = 0; i < w.size(); ++i)
-    if (w.kind[i] == Kind::Wall) EXPECT_GT(w.normal[i].dot(w.position[i] - centre), 0.0) << i;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (w.kind[i] == Kind::Wall) {
+      EXPECT_GT(w.normal[i].dot(w.position[i] - centre), 0.0) << i;
+    }
+  }
 }
 
 // --layout lattice: the fluid lattice (origin 0) continued inside the block, unit volumes.

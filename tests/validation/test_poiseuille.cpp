@@ -195,3 +195,45 @@ TEST(Poiseuille, ProfileMatchesTheParabola) {
   // The acceptance: the recommended preset's profile within 2 % of the parabola.
   EXPECT_LE(profiles[0].error_effective, 0.02);
 }
+
+// Free-slip plates (solver.wall_slip = free-slip, Adami walls): the walls exert no shear, so the
+// body force accelerates the whole channel as a plug, u_x = F t in every layer; with no slip the
+// layers next to the plates lag (a Stokes layer sqrt(nu t) = 6 dr thick at 0.1 s). The two runs
+// from rest to 0.1 s (180 steps).
+TEST(Poiseuille, FreeSlipPlatesAccelerateTheChannelAsAPlug) {
+  const fs::path dir = sphworks::test::scratch_dir();
+  const fs::path case_file = sphworks::test::source_dir() / "cases/poiseuille/case.toml";
+  run_stage("sph-mesh2particles", case_file, "--out-dir", dir);
+  run_stage("sph-wall", case_file, "--run-dir", dir);
+  ASSERT_FALSE(HasFailure());
+  double worst_free = 0, first_bin_noslip = 0;
+  for (const std::string slip : {"free-slip", "no-slip"}) {
+    const fs::path run_dir = dir / slip;
+    fs::create_directories(run_dir);
+    for (const char* f : {"fluid.h5", "walls.h5", "surfaces.h5"}) fs::copy_file(dir / f, run_dir / f);
+    run_stage("sph-solve", case_file, "--run-dir", run_dir,
+              "--set solver.t_end=0.1 --set solver.wall_slip=" + slip);
+    ASSERT_FALSE(HasFailure()) << slip;
+    int last = 0;
+    while (fs::exists(snapshot(run_dir / "out", last + 1))) ++last;
+    ASSERT_GE(last, 1);
+    const Profile p = measure(snapshot(run_dir / "out", last));
+    const double plug = kF * p.time;
+    double worst = 0;
+    std::cout << slip << " plates, t = " << p.time << " s, u_x / (F t) per layer:";
+    for (double ub : p.u) {
+      std::cout << ' ' << ub / plug;
+      worst = std::max(worst, std::abs(ub / plug - 1));
+    }
+    std::cout << "\n  max deviation from the plug " << 100 * worst << " %\n";
+    if (slip == "free-slip") {
+      worst_free = worst;
+    } else {
+      first_bin_noslip = std::min(p.u.front(), p.u.back()) / plug;
+    }
+  }
+  RecordProperty("free_slip_max_deviation", std::to_string(worst_free));
+  EXPECT_LT(worst_free, 0.01);
+  // The same measure tells the walls' shear where it acts.
+  EXPECT_LT(first_bin_noslip, 0.7);
+}

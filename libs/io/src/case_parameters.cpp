@@ -256,6 +256,13 @@ void solver_section(ParameterTable& t) {
           "`adami` (pressure extrapolated from the fluid, no-slip velocity; Adami et al. 2012).")
             .one_of({"dynamic", "adami"})
             .defaults_to("\"dynamic\""));
+  t.add(P("solver.wall_slip", T::String, "",
+          "Adami walls (WCSPH): `no-slip` (the wall's velocity mirrored, the viscous terms shear "
+          "the fluid against it) or `free-slip` (only the normal part mirrored: no shear from "
+          "the walls, for boundary layers thinner than dr, e.g. a prototype chute; "
+          "docs/wcsph.md \"Free-slip walls\").")
+            .one_of({"no-slip", "free-slip"})
+            .defaults_to("\"no-slip\""));
   t.add(P("solver.time_scheme", T::String, "",
           "Time update: `symplectic` (design §5: u from the forces at t_n, density from the new "
           "velocity, a second pass over the pairs) or `verlet` (Verlet 1967 as in DualSPHysics: "

@@ -171,6 +171,13 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
   ph.shifting_along_walls = r.boolean("solver.shifting_along_walls");
   ph.kernel_correction = r.boolean("solver.kernel_correction");
   ph.boundary = r.string("solver.boundary") == "adami" ? Boundary::Adami : Boundary::Dynamic;
+  ph.free_slip = cfg.string("solver.wall_slip") == "free-slip";
+  if (ph.free_slip && (s.scheme != SchemeName::Wcsph || ph.boundary != Boundary::Adami))
+    throw InputError(input_message(
+        file, "solver.wall_slip",
+        "free slip is a property of WCSPH's adami walls; here solver.scheme is " + scheme +
+            " with solver.boundary " + r.string("solver.boundary"),
+        "set solver.boundary = \"adami\" (WCSPH) or remove solver.wall_slip"));
   ph.gravity = cfg.vec3("fluid.gravity");
   if (!cfg.where("fluid.hydrostatic_level").empty()) {
     ph.has_hydrostatic_level = true;
@@ -346,7 +353,8 @@ std::string describe(const Settings& s) {
     << (p.diffusion == Diffusion::None ? "" : " (delta " + std::to_string(p.delta) + ")")
     << ", Shepard every " << p.shepard_every << ", shifting " << (p.shifting ? "on" : "off")
     << ", kernel correction " << (p.kernel_correction ? "on" : "off") << ", walls "
-    << (p.boundary == Boundary::Adami ? "adami" : "dynamic") << "; "
+    << (p.boundary == Boundary::Adami ? (p.free_slip ? "adami, free slip" : "adami") : "dynamic")
+    << "; "
     << (s.time.scheme == TimeScheme::Verlet
             ? "verlet (Euler every " + std::to_string(s.time.verlet_euler_every) + ")"
             : std::string("symplectic"))

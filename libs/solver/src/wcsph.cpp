@@ -176,11 +176,12 @@ void Wcsph::prepare(SimState& st) {
     }
     equation_of_state(st);
     if (ph.boundary == Boundary::Adami) {
-      // Wall pressure and density extrapolated from the fluid, and the no-slip velocity that
-      // the viscous terms see (the walls' own velocity stays zero for continuity).
+      // Wall pressure and density extrapolated from the fluid, and the no-slip (or free-slip)
+      // velocity that the viscous terms see (the walls' own velocity stays zero for continuity).
       sph::AdamiParams ap;
       ap.eos = sph::Tait{ph.rho0, st.c0, ph.gamma};
       ap.gravity = ph.gravity;
+      ap.free_slip = ph.free_slip;
       scratch_.resize(n);
       scratch2_.resize(n);
       u_visc_.resize(n);

@@ -91,6 +91,23 @@ TEST(SolverSettings, FacesProbesAndRefusals) {
   }
 }
 
+TEST(SolverSettings, FreeSlipIsForAdamiWalls) {
+  EXPECT_FALSE(from({}).physics.free_slip);
+  EXPECT_TRUE(from({"solver.wall_slip=\"free-slip\""}).physics.free_slip);
+  for (const auto& sets : std::vector<std::vector<std::string>>{
+           {"solver.wall_slip=\"free-slip\"", "solver.boundary=\"dynamic\""},
+           {"solver.wall_slip=\"free-slip\"", "solver.preset=\"seed\""},
+           {"solver.wall_slip=\"free-slip\"", "solver.scheme=\"isph\""}}) {
+    try {
+      from(sets);
+      ADD_FAILURE() << "free slip accepted with " << sets[1];
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("solver.wall_slip"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(from({"solver.wall_slip=\"slippery\""}), InputError);
+}
+
 TEST(SolverSettings, LaminarLatticeRatio) {
   // Independent of dr (a ratio); 20 % lower with the paper's 16; the kernel's lattice error at
   // the recommended alpha is a few per cent and shrinks with a larger support. Reference values:

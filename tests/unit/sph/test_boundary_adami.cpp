@@ -2,7 +2,8 @@
 // pressure over a floor (1 wall + 2 fictitious layers) gives each wall particle the hydrostatic
 // pressure at its own depth (the (g - a_w) term makes it exact for a linear field); the same with a
 // Tait-consistent hydrostatic density; wall acceleration a_w = g removes the term; uniform fluid
-// velocity gives u_w = 2 u_wall - u; dry walls get p = 0, rho0, u = 0; the pressure floor.
+// velocity gives u_w = 2 u_wall - u (free slip: only the normal part mirrored); dry walls get
+// p = 0, rho0, u = 0; the pressure floor.
 #include "sphworks/core/particle_set.hpp"
 #include "sphworks/spatial/cell_grid.hpp"
 #include "sphworks/spatial/pair_loop.hpp"
@@ -147,6 +148,51 @@ TEST(SphAdami, WallAccelerationAndVelocity) {
   EXPECT_THROW(sph::adami_boundary(kernel, s.grid, s.ps, ap, {}, std::span<double>(s.ps.pressure),
                                    rho, u),
                sphworks::Error);
+}
+
+// Free slip: the wall particles take the fluid's tangential velocity and mirror only its normal
+// part about the wall's (u_w = ubar - 2 ((ubar - u_wall).n) n); a wall particle without a normal
+// keeps no slip.
+TEST(SphAdami, FreeSlipMirrorsOnlyTheNormalVelocity) {
+  const sph::QuarticKernel kernel(1.5 * kDr);
+  sph::AdamiParams ap;
+  ap.eos = sph::Tait{kRho0, 10.0};
+  ap.gravity = Vec3(0, 0, -kG);
+  ap.free_slip = true;
+  Lattice s = tank(kernel.support(), ap.eos, true);
+  const std::size_t n = s.ps.size();
+  s.ps.normal.assign(n, Vec3::Zero());
+  const Vec3 uf(0.3, -0.2, 0.1);
+  std::size_t without_normal = n;
+  for (std::size_t a = 0; a < n; ++a) {
+    if (s.ps.kind[a] == Kind::Fluid) {
+      s.ps.velocity[a] = uf;
+    } else if (without_normal == n && s.ps.position[a].z() > -1.5 * kDr) {
+      without_normal = a;  // one wall-layer particle left without a normal
+    } else {
+      s.ps.normal[a] = Vec3(0, 0, 1);
+    }
+  }
+  ASSERT_LT(without_normal, n);
+  std::vector<double> p(n), rho(n);
+  std::vector<Vec3> u(n);
+  for (const Vec3& uwall : {Vec3(0, 0, 0), Vec3(1.0, 0.5, 0.05)}) {
+    for (std::size_t a = 0; a < n; ++a)
+      if (s.ps.kind[a] != Kind::Fluid) s.ps.velocity[a] = uwall;
+    sph::adami_boundary(kernel, s.grid, s.ps, ap, {}, p, rho, u);
+    const Vec3 expected(uf.x(), uf.y(), 2 * uwall.z() - uf.z());
+    double err = 0;
+    std::size_t wet = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+      if (s.ps.kind[a] == Kind::Fluid || a == without_normal || !(rho[a] > 0)) continue;
+      if (p[a] == 0 && u[a] == Vec3::Zero()) continue;  // dry: no fluid within reach
+      ++wet;
+      err = std::max(err, (u[a] - expected).norm());
+    }
+    EXPECT_GT(wet, 100u);
+    EXPECT_LT(err, 1e-14) << "u_wall = " << uwall.transpose();
+    EXPECT_LT((u[without_normal] - (2 * uwall - uf)).norm(), 1e-14) << "no normal: no slip";
+  }
 }
 
 TEST(SphAdami, PressureFloor) {

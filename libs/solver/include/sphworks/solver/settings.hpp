@@ -42,6 +42,7 @@ struct PhysicsSettings {
   bool shifting_along_walls = false;  ///< near walls, no shift along their normals
   bool kernel_correction = false;
   Boundary boundary = Boundary::Dynamic;
+  bool free_slip = false;  ///< Adami walls: no shear from the walls (solver.wall_slip)
   Vec3 gravity{0, 0, -9.81};
   bool has_hydrostatic_level = false;
   double hydrostatic_level = 0;  ///< m, along -gravity

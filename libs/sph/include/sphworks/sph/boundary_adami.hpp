@@ -7,6 +7,18 @@
 //   rho_w = rho0 (1 + max(p_w, p_min)/B)^(1/gamma)          (inverse Tait, eos.hpp)
 //   u_w   = 2 u_wall,w - sum_f u_f W_wf / sum_f W_wf        (no-slip velocity for the viscous term)
 //
+// or, free slip (params.free_slip), with ubar = sum_f u_f W_wf / sum_f W_wf and n_w the wall
+// particle's unit normal into the fluid:
+//
+//   u_w   = ubar - 2 ((ubar - u_wall,w) . n_w) n_w
+//
+// the fluid's own tangential velocity (no shear across the wall: the viscous terms see none)
+// with the normal part mirrored as in no slip (an approach to the wall is still damped by the
+// artificial viscosity). For flows whose boundary layer is thinner than a particle spacing, a
+// chute at prototype scale: a no-slip wall there makes a laminar boundary layer as thick as the
+// artificial viscosity allows (docs/wcsph.md "Free-slip walls"). A wall particle without a
+// normal keeps no slip.
+//
 // g is the gravity vector, a_w the wall particle's acceleration (zero for fixed walls; a span,
 // so moving bodies can give each particle its own), u_wall,w the wall's own velocity
 // (ps.velocity of the wall particle: zero for fixed walls). The (g - a_w) term makes p_w exact
@@ -40,6 +52,7 @@ struct AdamiParams {
   Tait eos{1000.0, 10.0};          ///< equation of state (rho0, c0, gamma)
   Vec3 gravity = Vec3(0, 0, -9.81);  ///< m/s^2
   double min_pressure_B = -0.5;    ///< pressure floor in units of B (must be > -1)
+  bool free_slip = false;          ///< u_w mirrors only the normal part (needs ps.normal)
 };
 
 /// Extrapolated wall pressure, density and velocity into p_out, rho_out, u_out (size ps.size()
@@ -72,6 +85,7 @@ void adami_boundary(const K& kernel, const spatial::CellGrid& grid, const Partic
   const double* rho = ps.density.data();
   const Vec3* u = ps.velocity.data();
   const Vec3* acc = wall_accel.empty() ? nullptr : wall_accel.data();
+  const Vec3* normal = params.free_slip && ps.normal.size() == n ? ps.normal.data() : nullptr;
   double* P = p_out.data();   // sum_f (p_f + rho_f (g - a_w) . r_wf) W_wf, then p_w
   double* S = rho_out.data(); // sum_f W_wf, then rho_w
   Vec3* U = u_out.data();     // sum_f u_f W_wf, then u_w
@@ -115,7 +129,13 @@ void adami_boundary(const K& kernel, const spatial::CellGrid& grid, const Partic
     const double p = std::max(P[i] / sw, p_min);
     P[i] = p;
     S[i] = eos.density(p);
-    U[i] = 2.0 * u[i] - U[i] / sw;
+    const Vec3 mean = U[i] / sw;
+    if (normal && normal[i].squaredNorm() > 0.25) {
+      const Vec3& nw = normal[i];
+      U[i] = mean - (2.0 * (mean - u[i]).dot(nw)) * nw;
+    } else {
+      U[i] = 2.0 * u[i] - mean;
+    }
   }
 }
 
