@@ -263,6 +263,12 @@ void solver_section(ParameterTable& t) {
           "docs/wcsph.md \"Free-slip walls\").")
             .one_of({"no-slip", "free-slip"})
             .defaults_to("\"no-slip\""));
+  t.add(P("solver.wall_centripetal", T::Bool, "",
+          "Adami walls (WCSPH): the extrapolated wall pressure includes the centripetal "
+          "acceleration kappa |u_t|^2 of fluid moving along a curved wall (a flip bucket), from "
+          "each wall particle's curvature fitted to its layer's normals; off: the fluid's "
+          "normal acceleration is taken to be the wall's (docs/wcsph.md \"Curved walls\").")
+            .defaults_to("false"));
   t.add(P("solver.time_scheme", T::String, "",
           "Time update: `symplectic` (design §5: u from the forces at t_n, density from the new "
           "velocity, a second pass over the pairs) or `verlet` (Verlet 1967 as in DualSPHysics: "

@@ -178,6 +178,13 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
         "free slip is a property of WCSPH's adami walls; here solver.scheme is " + scheme +
             " with solver.boundary " + r.string("solver.boundary"),
         "set solver.boundary = \"adami\" (WCSPH) or remove solver.wall_slip"));
+  ph.wall_centripetal = cfg.boolean("solver.wall_centripetal");
+  if (ph.wall_centripetal && (s.scheme != SchemeName::Wcsph || ph.boundary != Boundary::Adami))
+    throw InputError(input_message(
+        file, "solver.wall_centripetal",
+        "the centripetal term is part of WCSPH's adami walls; here solver.scheme is " + scheme +
+            " with solver.boundary " + r.string("solver.boundary"),
+        "set solver.boundary = \"adami\" (WCSPH) or remove solver.wall_centripetal"));
   ph.gravity = cfg.vec3("fluid.gravity");
   if (!cfg.where("fluid.hydrostatic_level").empty()) {
     ph.has_hydrostatic_level = true;
@@ -353,7 +360,10 @@ std::string describe(const Settings& s) {
     << (p.diffusion == Diffusion::None ? "" : " (delta " + std::to_string(p.delta) + ")")
     << ", Shepard every " << p.shepard_every << ", shifting " << (p.shifting ? "on" : "off")
     << ", kernel correction " << (p.kernel_correction ? "on" : "off") << ", walls "
-    << (p.boundary == Boundary::Adami ? (p.free_slip ? "adami, free slip" : "adami") : "dynamic")
+    << (p.boundary == Boundary::Adami
+            ? std::string("adami") + (p.free_slip ? ", free slip" : "") +
+                  (p.wall_centripetal ? ", centripetal" : "")
+            : std::string("dynamic"))
     << "; "
     << (s.time.scheme == TimeScheme::Verlet
             ? "verlet (Euler every " + std::to_string(s.time.verlet_euler_every) + ")"

@@ -182,6 +182,8 @@ void Wcsph::prepare(SimState& st) {
       ap.eos = sph::Tait{ph.rho0, st.c0, ph.gamma};
       ap.gravity = ph.gravity;
       ap.free_slip = ph.free_slip;
+      ap.centripetal = ph.wall_centripetal;
+      ap.layer_tolerance = 0.5 * settings_.dr;
       scratch_.resize(n);
       scratch2_.resize(n);
       u_visc_.resize(n);

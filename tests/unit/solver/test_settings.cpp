@@ -91,7 +91,7 @@ TEST(SolverSettings, FacesProbesAndRefusals) {
   }
 }
 
-TEST(SolverSettings, FreeSlipIsForAdamiWalls) {
+TEST(SolverSettings, FreeSlipAndTheCentripetalTermAreForAdamiWalls) {
   EXPECT_FALSE(from({}).physics.free_slip);
   EXPECT_TRUE(from({"solver.wall_slip=\"free-slip\""}).physics.free_slip);
   for (const auto& sets : std::vector<std::vector<std::string>>{
@@ -106,6 +106,13 @@ TEST(SolverSettings, FreeSlipIsForAdamiWalls) {
     }
   }
   EXPECT_THROW(from({"solver.wall_slip=\"slippery\""}), InputError);
+  EXPECT_TRUE(from({"solver.wall_centripetal=true"}).physics.wall_centripetal);
+  try {
+    from({"solver.wall_centripetal=true", "solver.boundary=\"dynamic\""});
+    ADD_FAILURE() << "the centripetal term accepted with dynamic walls";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("solver.wall_centripetal"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SolverSettings, LaminarLatticeRatio) {

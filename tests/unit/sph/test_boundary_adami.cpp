@@ -195,6 +195,122 @@ TEST(SphAdami, FreeSlipMirrorsOnlyTheNormalVelocity) {
   }
 }
 
+// Curved walls: water in solid-body rotation u = Omega x r inside a cylinder (1 wall + 2
+// fictitious rings, normals to the axis), p = rho Omega^2 r^2 / 2, no gravity. The exact field
+// continued to each wall particle is rho Omega^2 r_w^2 / 2; Adami's extrapolation takes the
+// fluid's acceleration normal to the wall to be zero and misses the rise towards the wall
+// (rho Omega^2 r per metre: about a pressure step of the spacing per layer); the centripetal
+// term (the wall's curvature fitted to its layer's normals) restores it: against Adami's sum
+// with the fluid's exact acceleration, and closer to the exact field (a linear extrapolation
+// of a quadratic field keeps an error of its own). A flat floor under moving water is
+// unchanged by the term (its curvature fits to zero).
+TEST(SphAdami, CentripetalTermOnACurvedWall) {
+  const sph::QuarticKernel kernel(1.5 * kDr);
+  // A radius of 24 dr: the spillway's flood bucket is 28.6 dr.
+  const double Rc = 24 * kDr, omega = 1.0, kPi = 3.14159265358979323846;
+  const int nz = 12, nxy = 56;
+  const Vec3 c(28 * kDr, 28 * kDr, 0);
+  ParticleSet ps;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < nxy; ++j)
+      for (int i = 0; i < nxy; ++i) {
+        const Vec3 x = (Vec3(i + 0.5, j + 0.5, k + 0.5)) * kDr;
+        const Vec3 rxy(x.x() - c.x(), x.y() - c.y(), 0);
+        if (rxy.norm() < Rc - 0.5 * kDr) add(ps, i, j, k, Kind::Fluid);
+      }
+  for (int layer = 0; layer < 3; ++layer) {
+    const double R = Rc + layer * kDr;
+    const int na = static_cast<int>(std::lround(2 * kPi * R / kDr));
+    for (int k = 0; k < nz; ++k)
+      for (int a = 0; a < na; ++a) {
+        const double th = 2 * kPi * a / na;
+        const Vec3 x(c.x() + R * std::cos(th), c.y() + R * std::sin(th), (k + 0.5) * kDr);
+        add(ps, 0, 0, 0, layer == 0 ? Kind::Wall : Kind::Fictitious, x / kDr - Vec3(0.5, 0.5, 0.5));
+      }
+  }
+  const std::size_t n = ps.size();
+  ps.normal.assign(n, Vec3::Zero());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 rxy(ps.position[i].x() - c.x(), ps.position[i].y() - c.y(), 0);
+    if (ps.kind[i] == Kind::Fluid) {
+      ps.velocity[i] = omega * Vec3(-rxy.y(), rxy.x(), 0);
+      ps.pressure[i] = 0.5 * kRho0 * omega * omega * rxy.squaredNorm();
+    } else {
+      ps.normal[i] = -rxy.normalized();
+    }
+  }
+  Lattice s = make_setup(std::move(ps), Vec3(0, 0, 0), Vec3(nxy, nxy, nz), {false, false, false},
+                         kernel.support());
+  sph::AdamiParams ap;
+  ap.eos = sph::Tait{kRho0, 10.0};
+  ap.gravity = Vec3::Zero();
+  ap.layer_tolerance = 0.5 * kDr;
+  std::vector<double> p(n), rho(n);
+  std::vector<Vec3> u(n);
+  // The reference: Adami's sum with each fluid particle's exact acceleration -Omega^2 (x_f - c)
+  // in place of the wall's, p_ref = sum_f (p_f - rho_f a_f . r_wf) W / sum_f W (what the term
+  // approximates from the wall's curvature and the fluid's velocity), by brute force.
+  std::vector<double> ref(n, 0.0);
+  for (std::size_t w = 0; w < n; ++w) {
+    const Vec3& xw = s.ps.position[w];
+    if (s.ps.kind[w] == Kind::Fluid || std::abs(xw.z() - 0.5 * nz * kDr) > 1.01 * kDr) continue;
+    double sp = 0, sw = 0;
+    for (std::size_t f = 0; f < n; ++f) {
+      if (s.ps.kind[f] != Kind::Fluid) continue;
+      const Vec3 r_wf = xw - s.ps.position[f];
+      const double W = kernel.W(r_wf.norm());
+      if (W <= 0) continue;
+      const Vec3 xf = s.ps.position[f];
+      const Vec3 a = -omega * omega * Vec3(xf.x() - c.x(), xf.y() - c.y(), 0);
+      sp += (s.ps.pressure[f] - kRho0 * a.dot(r_wf)) * W;
+      sw += W;
+    }
+    ref[w] = sp / sw;
+  }
+  double err[2] = {0, 0}, err_exact[2] = {0, 0};
+  const double scale = kRho0 * omega * omega * Rc * kDr;  // the pressure step of one spacing
+  for (int on = 0; on < 2; ++on) {
+    ap.centripetal = on == 1;
+    sph::adami_boundary(kernel, s.grid, s.ps, ap, {}, p, rho, u);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& x = s.ps.position[i];
+      if (s.ps.kind[i] == Kind::Fluid || std::abs(x.z() - 0.5 * nz * kDr) > 1.01 * kDr) continue;
+      const double r2 = std::pow(x.x() - c.x(), 2) + std::pow(x.y() - c.y(), 2);
+      err[on] = std::max(err[on], std::abs(p[i] - ref[i]) / scale);
+      err_exact[on] =
+          std::max(err_exact[on], std::abs(p[i] - 0.5 * kRho0 * omega * omega * r2) / scale);
+    }
+  }
+  std::printf("  rotating cylinder, max |p_w - p_ref| / (rho Omega^2 R dr): %.3f without the "
+              "centripetal term, %.3f with it; against the exact field rho Omega^2 r_w^2/2 "
+              "(the linear extrapolation of a quadratic field): %.3f, %.3f\n",
+              err[0], err[1], err_exact[0], err_exact[1]);
+  EXPECT_GT(err[0], 1.0);
+  EXPECT_LT(err[1], 0.1 * err[0]);
+  EXPECT_LT(err_exact[1], 0.5 * err_exact[0]);
+
+  // The flat floor of the hydrostatic tank, water moving along it: the same with and without.
+  Lattice t = tank(kernel.support(), ap.eos, true);
+  const std::size_t m = t.ps.size();
+  t.ps.normal.assign(m, Vec3::Zero());
+  for (std::size_t i = 0; i < m; ++i) {
+    if (t.ps.kind[i] == Kind::Fluid)
+      t.ps.velocity[i] = Vec3(2.0, 1.0, 0.0);
+    else
+      t.ps.normal[i] = Vec3(0, 0, 1);
+  }
+  ap.gravity = Vec3(0, 0, -kG);
+  std::vector<double> p0(m), p1(m), r0(m);
+  std::vector<Vec3> u0(m);
+  ap.centripetal = false;
+  sph::adami_boundary(kernel, t.grid, t.ps, ap, {}, p0, r0, u0);
+  ap.centripetal = true;
+  sph::adami_boundary(kernel, t.grid, t.ps, ap, {}, p1, r0, u0);
+  double flat = 0;
+  for (std::size_t i = 0; i < m; ++i) flat = std::max(flat, std::abs(p1[i] - p0[i]));
+  EXPECT_LT(flat, 1e-9 * kRho0 * kG * kN * kDr);
+}
+
 TEST(SphAdami, PressureFloor) {
   const sph::CubicKernel kernel(1.3 * kDr);
   sph::AdamiParams ap;

@@ -43,6 +43,7 @@ struct PhysicsSettings {
   bool kernel_correction = false;
   Boundary boundary = Boundary::Dynamic;
   bool free_slip = false;  ///< Adami walls: no shear from the walls (solver.wall_slip)
+  bool wall_centripetal = false;  ///< Adami walls: curved walls' kappa |u_t|^2 in p_w
   Vec3 gravity{0, 0, -9.81};
   bool has_hydrostatic_level = false;
   double hydrostatic_level = 0;  ///< m, along -gravity

@@ -26,6 +26,26 @@
 // pair gives p_f + rho_f (g . r_wf) = p(x_w) exactly, so the weighted mean is the hydrostatic
 // pressure at the wall particle's own position.
 //
+// Curved walls (params.centripetal). The (g - a_w) term takes the fluid's acceleration normal to
+// the wall to be the wall's: true for still water and flat walls, not for water moving along a
+// curved wall, which accelerates towards the centre of curvature by kappa |u_t|^2 (a flip bucket:
+// U^2/R = 2 g at 14 m/s on a 10 m radius), so the true pressure rises towards a concave wall by
+// rho kappa |u_t|^2 per metre more than the extrapolation knows. With the term each pair uses
+// the fluid's own acceleration along the wall's curvature,
+//
+//   a_wf = (v^T S_f v) n_w,   v = the tangential part of u_f - u_wall,w,
+//   S_f = S_w + z S_w^2       (the parallel surface through the fluid particle, z = -n_w . r_wf
+//                              its height over the wall particle's layer, to first order)
+//
+// S_w the wall's shape operator (dn = -S_w dx along the surface; 1/R along a cylinder's
+// circumference for a concave wall, negative for a convex one), fitted per wall particle by
+// least squares to the normals of its own layer's neighbours (|dx . n_w| < layer_tolerance,
+// n_w . n_b > cos 30 degrees: an edge's other face is another surface), its principal
+// curvatures clipped to +-1/support (a radius below the kernel's reach is not resolved; an
+// edge's fill particles have no second direction and get S = 0). The sums ride on the
+// pressure pass's own wall-wall pairs (the gather visits them anyway), so the term costs no
+// pass of its own.
+//
 // Pressure floor. The inverse Tait law exists for p > -B only. p_w below p_min = min_pressure_B
 // * B (default -0.5 B, i.e. rho_w = 0.906 rho0 at gamma = 7) is clamped to p_min, in the output
 // pressure as well as in the density, so p_w and rho_w stay on one Tait curve. Set
@@ -40,11 +60,14 @@
 #include "sphworks/spatial/pair_loop.hpp"
 #include "sphworks/sph/eos.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace sphworks::sph {
 
@@ -53,7 +76,42 @@ struct AdamiParams {
   Vec3 gravity = Vec3(0, 0, -9.81);  ///< m/s^2
   double min_pressure_B = -0.5;    ///< pressure floor in units of B (must be > -1)
   bool free_slip = false;          ///< u_w mirrors only the normal part (needs ps.normal)
+  bool centripetal = false;        ///< curved walls: the fluid's kappa |u_t|^2 (needs ps.normal)
+  double layer_tolerance = 0;      ///< m, same wall layer when |dx . n| is below (centripetal)
 };
+
+namespace detail {
+
+/// An orthonormal tangent pair of the unit normal n (deterministic).
+inline void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2) {
+  const Vec3 e = std::abs(n.x()) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+  t1 = (e - e.dot(n) * n).normalized();
+  t2 = n.cross(t1);
+}
+
+/// The 2x2 shape operator in the tangent basis (t1, t2) of n from the sums A = sum dx dx^T and
+/// B = sum dn dx^T over a wall particle's layer neighbours: S = -B2 A2^-1, symmetrised, the
+/// principal curvatures clipped to +-kappa_max; zero where the neighbours span no plane.
+inline Eigen::Matrix2d shape_operator(const Vec3& n, const Eigen::Matrix3d& A,
+                                      const Eigen::Matrix3d& B, double kappa_max) {
+  Vec3 t1, t2;
+  tangent_basis(n, t1, t2);
+  Eigen::Matrix<double, 3, 2> T;
+  T << t1, t2;
+  const Eigen::Matrix2d A2 = T.transpose() * A * T;
+  const Eigen::Matrix2d B2 = T.transpose() * B * T;
+  const double det = A2.determinant();
+  // Both tangent directions sampled: det(A2) against the square of its trace (1/4 for an
+  // isotropic ring of neighbours, 0 for a row of them).
+  if (!(det > 0.02 * A2.trace() * A2.trace())) return Eigen::Matrix2d::Zero();
+  Eigen::Matrix2d S = -B2 * A2.inverse();
+  S = 0.5 * (S + S.transpose()).eval();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(S);
+  const Eigen::Vector2d k = es.eigenvalues().cwiseMax(-kappa_max).cwiseMin(kappa_max);
+  return es.eigenvectors() * k.asDiagonal() * es.eigenvectors().transpose();
+}
+
+}  // namespace detail
 
 /// Extrapolated wall pressure, density and velocity into p_out, rho_out, u_out (size ps.size()
 /// each; fluid entries copied from ps). wall_accel: per-particle wall acceleration a_w (size
@@ -85,7 +143,22 @@ void adami_boundary(const K& kernel, const spatial::CellGrid& grid, const Partic
   const double* rho = ps.density.data();
   const Vec3* u = ps.velocity.data();
   const Vec3* acc = wall_accel.empty() ? nullptr : wall_accel.data();
-  const Vec3* normal = params.free_slip && ps.normal.size() == n ? ps.normal.data() : nullptr;
+  const Vec3* normal =
+      (params.free_slip || params.centripetal) && ps.normal.size() == n ? ps.normal.data() : nullptr;
+  if (params.centripetal && (!normal || !(params.layer_tolerance > 0)))
+    throw Error("adami_boundary: the centripetal term needs the walls' normals and a positive "
+                "layer_tolerance");
+  // Per particle: A = sum dx dx^T, B = sum dn dx^T (layer neighbours) and the moments
+  // M0 = sum_f rho_f W (n . r_wf) u u^T, M1 = the same times the fluid's height z = -n . r_wf
+  // (fluid neighbours, u relative to the wall) that the shape operator is applied to after the
+  // pass. Kept between calls (the solver's thread only calls this; 36 doubles a particle while
+  // the term is on).
+  static thread_local std::vector<Eigen::Matrix3d> curv;
+  const bool centripetal = params.centripetal;
+  if (centripetal) curv.assign(4 * n, Eigen::Matrix3d::Zero());
+  Eigen::Matrix3d* CA = centripetal ? curv.data() : nullptr;
+  const double cos_face = std::cos(30.0 * 3.14159265358979323846 / 180.0);
+  const double tol = params.layer_tolerance;
   double* P = p_out.data();   // sum_f (p_f + rho_f (g - a_w) . r_wf) W_wf, then p_w
   double* S = rho_out.data(); // sum_f W_wf, then rho_w
   Vec3* U = u_out.data();     // sum_f u_f W_wf, then u_w
@@ -106,12 +179,28 @@ void adami_boundary(const K& kernel, const spatial::CellGrid& grid, const Partic
   spatial::for_each_neighbour(
       grid, std::span<const Vec3>(ps.position), kernel.support(),
       [&](std::size_t w, std::size_t f, const Vec3& r_wf, double r2) {
-        if (kind[w] == Kind::Fluid || kind[f] != Kind::Fluid) return;
+        if (kind[w] == Kind::Fluid) return;
+        if (kind[f] != Kind::Fluid) {
+          if (!centripetal) return;
+          const Vec3& nw = normal[w];
+          if (nw.dot(normal[f]) < cos_face || std::abs(r_wf.dot(nw)) > tol) return;
+          const Vec3 dx = -r_wf;  // x_f - x_w
+          CA[4 * w] += dx * dx.transpose();
+          CA[4 * w + 1] += (normal[f] - nw) * dx.transpose();
+          return;
+        }
         const double W = kernel.W(std::sqrt(r2));
         const Vec3 ga = acc ? Vec3(g - acc[w]) : g;
         P[w] += (pf[f] + rho[f] * ga.dot(r_wf)) * W;
         S[w] += W;
         U[w] += W * u[f];
+        if (centripetal) {
+          const Vec3 du = u[f] - u[w];
+          const double nr = normal[w].dot(r_wf);  // -(the fluid's height over the wall layer)
+          const Eigen::Matrix3d m = (rho[f] * W * nr) * (du * du.transpose());
+          CA[4 * w + 2] += m;
+          CA[4 * w + 3] -= nr * m;
+        }
       },
       threads, wet_fluid, spatial::Gather::FromWet);
   const Tait& eos = params.eos;
@@ -126,11 +215,26 @@ void adami_boundary(const K& kernel, const spatial::CellGrid& grid, const Partic
       U[i] = Vec3::Zero();
       continue;
     }
-    const double p = std::max(P[i] / sw, p_min);
+    double psum = P[i];
+    if (centripetal && normal[i].squaredNorm() > 0.25) {
+      // -sum_f rho_f W (a_wf . r_wf), a_wf = (v^T S v) n: the tangential block of M against S.
+      // The fluid particle's streamline at height z over the wall layer curves as the parallel
+      // surface there, S (1 - z S)^-1 = S + z S^2 + ...: its first two terms.
+      const Eigen::Matrix2d S2 = detail::shape_operator(normal[i], CA[4 * i], CA[4 * i + 1],
+                                                        1.0 / kernel.support());
+      Vec3 t1, t2;
+      detail::tangent_basis(normal[i], t1, t2);
+      Eigen::Matrix<double, 3, 2> T;
+      T << t1, t2;
+      const Eigen::Matrix2d M0 = T.transpose() * CA[4 * i + 2] * T;
+      const Eigen::Matrix2d M1 = T.transpose() * CA[4 * i + 3] * T;
+      psum -= (S2.array() * M0.array()).sum() + ((S2 * S2).array() * M1.array()).sum();
+    }
+    const double p = std::max(psum / sw, p_min);
     P[i] = p;
     S[i] = eos.density(p);
     const Vec3 mean = U[i] / sw;
-    if (normal && normal[i].squaredNorm() > 0.25) {
+    if (params.free_slip && normal && normal[i].squaredNorm() > 0.25) {
       const Vec3& nw = normal[i];
       U[i] = mean - (2.0 * (mean - u[i]).dot(nw)) * nw;
     } else {
