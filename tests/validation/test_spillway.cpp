@@ -1,6 +1,6 @@
 // The ski-jump spillway against the ballistic range (issue 9, `long`; docs/validation.md
 // "long: the spillway's jet"): cases/spillway's design flood (`flood`: `coarse`'s spacing, a
-// head of 4.5 m, a 10 m bucket), swept over lip angles of 20°, 30° and 40° by sph-run. In each
+// head of 4.5 m, a 20 m bucket, free-slip walls), swept over lip angles of 20°, 30° and 40° by sph-run. In each
 // run the jet leaves the bucket and lands in the valley; in the quasi-steady window (sph-post
 // summary: the head over the crest within 2 %) its throw distance (sph-post jet) is within 15 %
 // of the ballistic range from that run's mean lip velocity, lip angle and drop height (of the

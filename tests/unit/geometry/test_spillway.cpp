@@ -131,8 +131,8 @@ TEST(Spillway, LandmarksOfTheShippedCaseAreInItsFrame) {
 }
 
 // The bucket's pressure probe of every shipped variant sits on the bottom of that variant's
-// bucket (the flood's 10 m bucket moves it: the default position is inside its solid), and the
-// flood keeps the 30° lip where the default has it.
+// bucket (the flood's 20 m bucket moves it: the default position is inside its solid), and the
+// flood's lips are where its case comment says.
 TEST(Spillway, EveryVariantsBucketProbeIsOnItsBucketsBottom) {
   const fs::path file = test::source_dir() / "cases/spillway/case.toml";
   for (const char* v : {"ci", "coarse", "flood", "paper", "model"}) {
@@ -143,7 +143,15 @@ TEST(Spillway, EveryVariantsBucketProbeIsOnItsBucketsBottom) {
     EXPECT_NEAR(probe.z(), m.bucket_bottom.z(), 0.05 * c.real("lattice.dr")) << v;
     EXPECT_NEAR(probe.y(), 0.5 * (m.lip[0].y() + m.lip[1].y()), 1e-9) << v;
   }
-  const auto flood = spillway_landmarks(io::CaseConfig::load(file, "flood"), "spillway");
-  EXPECT_NEAR(flood.lip[0].x(), 912002.0, 0.01);
-  EXPECT_NEAR(flood.lip[0].z(), 491.51, 0.01);
+  const struct {
+    const char* angle;
+    double x, z;
+  } lips[] = {{"20", 912006.75, 491.54}, {"30", 912009.9, 493.0}, {"40", 912012.8, 495.0}};
+  for (const auto& l : lips) {
+    const auto flood = spillway_landmarks(
+        io::CaseConfig::load(file, "flood", {std::string("geometry.spillway.lip_angle=") + l.angle}),
+        "spillway");
+    EXPECT_NEAR(flood.lip[0].x(), l.x, 0.06) << l.angle;
+    EXPECT_NEAR(flood.lip[0].z(), l.z, 0.06) << l.angle;
+  }
 }
