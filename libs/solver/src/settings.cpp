@@ -171,20 +171,19 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
   ph.shifting_along_walls = r.boolean("solver.shifting_along_walls");
   ph.kernel_correction = r.boolean("solver.kernel_correction");
   ph.boundary = r.string("solver.boundary") == "adami" ? Boundary::Adami : Boundary::Dynamic;
+  // Free slip and the centripetal term are options of WCSPH's Adami walls only.
+  const auto adami_only = [&](bool on, const std::string& key, const std::string& what) {
+    if (on && (s.scheme != SchemeName::Wcsph || ph.boundary != Boundary::Adami))
+      throw InputError(input_message(
+          file, key,
+          what + " is an option of WCSPH's adami walls; here solver.scheme is " + scheme +
+              " with solver.boundary " + r.string("solver.boundary"),
+          "set solver.boundary = \"adami\" (WCSPH) or remove " + key));
+  };
   ph.free_slip = cfg.string("solver.wall_slip") == "free-slip";
-  if (ph.free_slip && (s.scheme != SchemeName::Wcsph || ph.boundary != Boundary::Adami))
-    throw InputError(input_message(
-        file, "solver.wall_slip",
-        "free slip is a property of WCSPH's adami walls; here solver.scheme is " + scheme +
-            " with solver.boundary " + r.string("solver.boundary"),
-        "set solver.boundary = \"adami\" (WCSPH) or remove solver.wall_slip"));
+  adami_only(ph.free_slip, "solver.wall_slip", "free slip");
   ph.wall_centripetal = cfg.boolean("solver.wall_centripetal");
-  if (ph.wall_centripetal && (s.scheme != SchemeName::Wcsph || ph.boundary != Boundary::Adami))
-    throw InputError(input_message(
-        file, "solver.wall_centripetal",
-        "the centripetal term is part of WCSPH's adami walls; here solver.scheme is " + scheme +
-            " with solver.boundary " + r.string("solver.boundary"),
-        "set solver.boundary = \"adami\" (WCSPH) or remove solver.wall_centripetal"));
+  adami_only(ph.wall_centripetal, "solver.wall_centripetal", "the centripetal term");
   ph.gravity = cfg.vec3("fluid.gravity");
   if (!cfg.where("fluid.hydrostatic_level").empty()) {
     ph.has_hydrostatic_level = true;
