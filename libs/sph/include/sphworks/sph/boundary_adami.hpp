@@ -89,15 +89,12 @@ inline void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2) {
   t2 = n.cross(t1);
 }
 
-/// The 2x2 shape operator in the tangent basis (t1, t2) of n from the sums A = sum dx dx^T and
-/// B = sum dn dx^T over a wall particle's layer neighbours: S = -B2 A2^-1, symmetrised, the
-/// principal curvatures clipped to +-kappa_max; zero where the neighbours span no plane.
-inline Eigen::Matrix2d shape_operator(const Vec3& n, const Eigen::Matrix3d& A,
-                                      const Eigen::Matrix3d& B, double kappa_max) {
-  Vec3 t1, t2;
-  tangent_basis(n, t1, t2);
-  Eigen::Matrix<double, 3, 2> T;
-  T << t1, t2;
+/// The 2x2 shape operator in the tangent basis T = (t1, t2) of a wall particle from the sums
+/// A = sum dx dx^T and B = sum dn dx^T over its layer neighbours: S = -B2 A2^-1, symmetrised,
+/// the principal curvatures clipped to +-kappa_max; zero where the neighbours span no plane.
+inline Eigen::Matrix2d shape_operator(const Eigen::Matrix<double, 3, 2>& T,
+                                      const Eigen::Matrix3d& A, const Eigen::Matrix3d& B,
+                                      double kappa_max) {
   const Eigen::Matrix2d A2 = T.transpose() * A * T;
   const Eigen::Matrix2d B2 = T.transpose() * B * T;
   const double det = A2.determinant();
@@ -220,12 +217,12 @@ void adami_boundary(const K& kernel, const spatial::CellGrid& grid, const Partic
       // -sum_f rho_f W (a_wf . r_wf), a_wf = (v^T S v) n: the tangential block of M against S.
       // The fluid particle's streamline at height z over the wall layer curves as the parallel
       // surface there, S (1 - z S)^-1 = S + z S^2 + ...: its first two terms.
-      const Eigen::Matrix2d S2 = detail::shape_operator(normal[i], CA[4 * i], CA[4 * i + 1],
-                                                        1.0 / kernel.support());
       Vec3 t1, t2;
       detail::tangent_basis(normal[i], t1, t2);
       Eigen::Matrix<double, 3, 2> T;
       T << t1, t2;
+      const Eigen::Matrix2d S2 =
+          detail::shape_operator(T, CA[4 * i], CA[4 * i + 1], 1.0 / kernel.support());
       const Eigen::Matrix2d M0 = T.transpose() * CA[4 * i + 2] * T;
       const Eigen::Matrix2d M1 = T.transpose() * CA[4 * i + 3] * T;
       psum -= (S2.array() * M0.array()).sum() + ((S2 * S2).array() * M1.array()).sum();
