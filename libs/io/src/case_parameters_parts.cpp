@@ -46,8 +46,8 @@ void post_summary_section(ParameterTable& t) {
           "sph-post summary: a [post.section.NAME] whose discharge (sph-post discharge) is "
           "averaged over the window."));
   t.add(P("post.summary.jet", T::String, "",
-          "sph-post summary: a [post.jet.NAME] whose throw distance and landing centroid "
-          "(sph-post jet) are averaged."));
+          "sph-post summary: a [post.jet.NAME] whose throw distance, landing centroid and "
+          "take-off (sph-post jet) are averaged, with the ballistic range at the lip's angle."));
   t.add(P("post.summary.pressure_probes", T::StringList, "",
           "sph-post summary: pressure probes whose maximum and minimum are reported.")
             .defaults_to("[]"));

@@ -121,7 +121,8 @@ bool plot_sweep_summary(const std::filesystem::path& csv, const std::filesystem:
     const std::string& h = head[i];
     if (!has_number[i]) continue;
     const bool is_pressure = h.size() > 9 && h.compare(h.size() - 9, 9, " max [Pa]") == 0;
-    if (h == "throw distance [m]" || h == "discharge coefficient [-]" ||
+    if (h == "throw distance [m]" || h == "take-off angle [deg]" ||
+        h == "discharge coefficient [-]" ||
         h == "head over the crest [m]" || (is_pressure && !pressure)) {
       panels.push_back(i + 1);  // gnuplot counts columns from 1
       pressure = pressure || is_pressure;

@@ -240,6 +240,23 @@ JetResult analyse_jet(const ParticleSet& ps, const JetFrame& f, const Terrain& t
   return r;
 }
 
+Takeoff takeoff(const JetResult& r, const JetFrame& f) {
+  Takeoff t{kNaN, kNaN, kNaN};
+  if (r.centreline.empty() || !(r.centreline.front().s < f.bin)) return t;  // no bin at the lip
+  const JetBin& b = r.centreline.front();
+  const double up = b.velocity.dot(f.up);
+  t.speed = b.velocity.norm();
+  t.angle = std::atan2(up, (b.velocity - up * f.up).norm()) * 180 / std::numbers::pi;
+  t.height = b.centroid.dot(f.up);
+  return t;
+}
+
+double ballistic_range(double U, double angle, double drop, double g) {
+  const double vz = U * std::sin(angle), disc = vz * vz + 2 * g * drop;
+  if (!(disc >= 0) || !(g > 0)) return kNaN;
+  return U * std::cos(angle) * (vz + std::sqrt(disc)) / g;
+}
+
 namespace {
 
 std::string num(double v, const char* format = "%.10g") {
@@ -309,7 +326,11 @@ JetReport jet(const fs::path& run_dir, const JetOptions& opt, Log& log) {
   std::string summary =
       "step,time [s],landing x [m],landing y [m],landing z [m],throw distance [m],footprint "
       "area [m^2],landing particles,peak wall pressure [Pa],peak fluid pressure [Pa],"
-      "downstream particles\n";
+      "downstream particles,take-off speed [m/s],take-off angle [deg],take-off z [m],"
+      "ballistic range [m]\n";
+  // The lip's own launch angle (the spillway's lip angle), for the ballistic range.
+  const double up_part = opt.lip.direction.normalized().dot(frame.up);
+  const double launch = std::atan2(up_part, std::sqrt(std::max(0.0, 1 - up_part * up_part)));
   std::string line =
       "step,time [s],s [m],x [m],y [m],z [m],thickness [m],width [m],u [m/s],v [m/s],w [m/s],"
       "particles\n";
@@ -322,13 +343,18 @@ JetReport jet(const fs::path& run_dir, const JetOptions& opt, Log& log) {
     const bool has_pressure =
         std::find(absent.begin(), absent.end(), "pressure") == absent.end();
     const auto r = analyse_jet(snap.file.particles, frame, terrain, body, has_pressure);
+    const Takeoff t = takeoff(r, frame);
+    const double ballistic =
+        ballistic_range(t.speed, launch, t.height - r.landing.point.dot(frame.up), frame.g);
     const auto& m = snap.file.meta;
     const std::string head = std::to_string(m.step) + "," + num(m.time, "%.15g") + ",";
     const Vec3 P = r.landing.point + origin;
     summary += head + num(P.x()) + "," + num(P.y()) + "," + num(P.z()) + "," +
                num(r.landing.throw_distance) + "," + num(r.landing.area) + "," +
                std::to_string(r.landing.count) + "," + num(r.landing.peak_wall_pressure) + "," +
-               num(r.landing.peak_fluid_pressure) + "," + std::to_string(r.downstream) + "\n";
+               num(r.landing.peak_fluid_pressure) + "," + std::to_string(r.downstream) + "," +
+               num(t.speed) + "," + num(t.angle) + "," + num(t.height + origin.dot(frame.up)) +
+               "," + num(ballistic) + "\n";
     for (const auto& b : r.centreline) {
       const Vec3 c = b.centroid + origin;
       line += head + num(b.s) + "," + num(c.x()) + "," + num(c.y()) + "," + num(c.z()) + "," +
@@ -341,8 +367,8 @@ JetReport jet(const fs::path& run_dir, const JetOptions& opt, Log& log) {
     rep.files.push_back(out / vtp);
     series.emplace_back(m.time, vtp);
     log.info("t = ", m.time, " s: ", r.centreline.size(), " centreline bins, ", r.landing.count,
-             " landing particles, throw ", r.landing.throw_distance, " m (", k + 1, "/",
-             snaps.size(), ")");
+             " landing particles, throw ", r.landing.throw_distance, " m, take-off ", t.speed,
+             " m/s at ", t.angle, " deg (", k + 1, "/", snaps.size(), ")");
     rep.last = r;
   }
   write_text(out / (base + ".csv"), summary);

@@ -3,6 +3,7 @@
 #include "sphworks/core/error.hpp"
 #include "sphworks/geometry/spillway.hpp"
 #include "sphworks/io/atomic_file.hpp"
+#include "sphworks/post/jet.hpp"
 #include "sphworks/post/plot.hpp"
 
 #include <algorithm>
@@ -26,13 +27,17 @@ bool in_window(double t, const std::pair<double, double>& w) {
 struct Stats {
   double mean = kNaN, max = kNaN, min = kNaN;
 };
-Stats stats(const Series& s, int column, const std::pair<double, double>& w) {
+// `only_with`: a column that must be finite too (the jet's take-off over the snapshots with a
+// landing, those of its throw distance); -1 for none. A missing column (-1) gives NaN.
+Stats stats(const Series& s, int column, const std::pair<double, double>& w, int only_with = -1) {
   Stats r;
+  if (column < 0) return r;
   double sum = 0;
   int n = 0;
   for (std::size_t i = 0; i < s.rows(); ++i) {
     const double v = s.values[column][i];
     if (!in_window(s.time[i], w) || !std::isfinite(v)) continue;
+    if (only_with >= 0 && !std::isfinite(s.values[only_with][i])) continue;
     sum += v;
     ++n;
     r.max = n == 1 ? v : std::max(r.max, v);
@@ -65,7 +70,14 @@ SummaryOptions summary_options(const io::CaseConfig& c) {
   if (c.has("post.summary.spillway")) o.spillway = c.string("post.summary.spillway");
   if (c.has("post.summary.head_probe")) o.head_probe = c.string("post.summary.head_probe");
   if (c.has("post.summary.section")) o.section = c.string("post.summary.section");
-  if (c.has("post.summary.jet")) o.jet = c.string("post.summary.jet");
+  if (c.has("post.summary.jet")) {
+    o.jet = c.string("post.summary.jet");
+    const Vec3 g = c.vec3("fluid.gravity");
+    if (g.norm() > 0) {
+      const double up = -lip_from_case(c, o.jet).direction.normalized().dot(g.normalized());
+      o.launch_angle = std::atan2(up, std::sqrt(std::max(0.0, 1 - up * up)));
+    }
+  }
   o.pressure_probes = c.strings("post.summary.pressure_probes");
   o.variation = c.real("post.summary.head_variation");
   o.min_window = c.real("post.summary.min_window");
@@ -140,13 +152,18 @@ SummaryRow summarize_run(const fs::path& run_dir, const SummaryOptions& o,
   }
   if (!o.jet.empty()) {
     const fs::path f = post / ("jet_" + o.jet + ".csv");
-    Stats d, x, y, z;
+    Stats d, x, y, z, speed, angle, height;
     if (fs::exists(f)) {
       const Series s = read_csv_series(f, 1);
-      d = stats(s, require_column(s, "throw distance", "post.summary.jet"), span);
+      const int dc = require_column(s, "throw distance", "post.summary.jet");
+      d = stats(s, dc, span);
       x = stats(s, require_column(s, "landing x", "post.summary.jet"), span);
       y = stats(s, require_column(s, "landing y", "post.summary.jet"), span);
       z = stats(s, require_column(s, "landing z", "post.summary.jet"), span);
+      // The take-off of the snapshots that landed: the throw's own.
+      speed = stats(s, s.column("take-off speed"), span, dc);
+      angle = stats(s, s.column("take-off angle"), span, dc);
+      height = stats(s, s.column("take-off z"), span, dc);
     } else {
       log.warn("summary: ", f.string(), " is missing: run sph-post jet first");
     }
@@ -154,6 +171,11 @@ SummaryRow summarize_run(const fs::path& run_dir, const SummaryOptions& o,
     row.emplace_back("landing x [m]", x.mean);
     row.emplace_back("landing y [m]", y.mean);
     row.emplace_back("landing z [m]", z.mean);
+    row.emplace_back("take-off speed [m/s]", speed.mean);
+    row.emplace_back("take-off angle [deg]", angle.mean);
+    // From the means, at the lip's angle: what the throw is compared with (issue 9).
+    row.emplace_back("ballistic range [m]", ballistic_range(speed.mean, o.launch_angle,
+                                                            height.mean - z.mean, o.gravity));
   }
   for (const auto& p : o.pressure_probes) {
     if (!probes)

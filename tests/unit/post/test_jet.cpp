@@ -135,6 +135,45 @@ TEST(JetAcceptance, BallisticCloudLandsWhereTheParabolaMeetsTheTerrain) {
   }
 }
 
+TEST(JetTakeoff, FirstBinGivesTheLaunchAndTheBallisticRangeItsLanding) {
+  // The ballistic range: level launch U sqrt(2h/g); 45° to the launch level U^2/g; a jet that
+  // never comes down that far has none.
+  EXPECT_NEAR(post::ballistic_range(6, 0, 2, kG), 6 * std::sqrt(4 / kG), 1e-12);
+  EXPECT_NEAR(post::ballistic_range(6, std::numbers::pi / 4, 0, kG), 36 / kG, 1e-12);
+  EXPECT_TRUE(std::isnan(post::ballistic_range(6, std::numbers::pi / 6, -2, kG)));
+  const double dr = 0.05, V = 6.0, z0 = 2.0;
+  for (const double theta_deg : {30.0, 0.0, -15.0}) {
+    const double theta = theta_deg * std::numbers::pi / 180;
+    const auto c = ballistic_cloud(V, theta, z0, dr);
+    const post::Terrain terrain(flat(-1, 12, -2, 2));
+    const auto f = post::jet_frame(Vec3(0, 0, z0), Vec3(std::cos(theta), 0, std::sin(theta)),
+                                   Vec3(0, 0, -kG), 2 * dr, 3 * dr);
+    const auto r = post::analyse_jet(c.ps, f, terrain, 0, true);
+    const auto t = post::takeoff(r, f);
+    // The first bin's particles left within the 2 dr past the lip: gravity has bent their path
+    // by under 1° and slowed or sped them by under 0.1 m/s at these speeds.
+    EXPECT_NEAR(t.speed, V, 0.1) << theta_deg;
+    EXPECT_NEAR(t.angle, theta_deg, 1.0) << theta_deg;
+    // The centroid sits mid-bin, a little along the path.
+    EXPECT_NEAR(t.height, z0 + std::tan(theta) * r.centreline.front().centroid.x(), 0.1 * dr)
+        << theta_deg;
+    std::cerr << "theta " << theta_deg << " deg: take-off " << t.speed << " m/s at " << t.angle
+              << " deg from z = " << t.height << " m; ballistic range "
+              << post::ballistic_range(t.speed, theta, t.height - r.landing.point.z(), kG)
+              << " m, throw " << r.landing.throw_distance << " m\n";
+    // From the take-off measured so, the ballistic range is where the cloud lands.
+    EXPECT_NEAR(post::ballistic_range(t.speed, theta, t.height - r.landing.point.z(), kG),
+                r.landing.throw_distance, 2 * dr)
+        << theta_deg;
+  }
+  // No bin at the lip (nothing airborne within 2 dr of it): no take-off.
+  post::JetResult far;
+  far.centreline.push_back({});
+  far.centreline.back().s = 1.0;
+  const auto f = post::jet_frame(Vec3::Zero(), Vec3::UnitX(), Vec3(0, 0, -kG), 0.1, 0.15);
+  EXPECT_TRUE(std::isnan(post::takeoff(far, f).speed));
+}
+
 TEST(JetAcceptance, NoLandingWithoutTerrainBelow) {
   const double dr = 0.05;
   auto c = ballistic_cloud(6.0, 0.3, 2.0, dr);

@@ -48,12 +48,15 @@ TEST(RunSummary, DischargeCoefficientFromTheSectionTheHeadAndTheSpillway) {
   std::ostringstream probes, discharge, jet;
   probes << "step,time [s],head [m],bucket [Pa]\n";
   discharge << "step,time [s],Q [m^3/s],Q particles [m^3/s]\n";
-  jet << "step,time [s],landing x [m],landing y [m],landing z [m],throw distance [m]\n";
+  jet << "step,time [s],landing x [m],landing y [m],landing z [m],throw distance [m],"
+         "take-off speed [m/s],take-off angle [deg],take-off z [m]\n";
   for (int i = 0; i <= 60; ++i) {
     const double t = 0.1 * i;
     probes << i << "," << t << "," << (t < 2 ? 104 + 0.75 * t : 105.5) << "," << 1000 * t << "\n";
     discharge << i << "," << t << ",0," << (t < 2 ? 0.0 : 17.0) << "\n";
-    jet << i << "," << t << "," << (t < 3 ? "nan,nan,nan,nan" : "40,3,90,22") << "\n";
+    // Before it lands (t < 3 s) the jet leaves slower and level: not the throw's take-off.
+    jet << i << "," << t << "," << (t < 3 ? "nan,nan,nan,nan,5,0,100" : "40,3,90,22,10,25,101")
+        << "\n";
   }
   test::write_text(dir / "out/probes.csv", probes.str());
   test::write_text(dir / "post/discharge_crest.csv", discharge.str());
@@ -74,6 +77,14 @@ TEST(RunSummary, DischargeCoefficientFromTheSectionTheHeadAndTheSpillway) {
   EXPECT_NEAR(value("discharge coefficient [-]"), 17.0 / (6 * std::sqrt(9.81) * std::pow(1.5, 1.5)),
               1e-9);
   EXPECT_NEAR(value("throw distance [m]"), 22.0, 1e-9);
+  EXPECT_NEAR(value("take-off speed [m/s]"), 10.0, 1e-9);
+  EXPECT_NEAR(value("take-off angle [deg]"), 25.0, 1e-9);
+  // At the lip's 30° (not the measured 25°), 10 m/s, falling 101 - 90 m.
+  const double th = 30 * M_PI / 180;
+  EXPECT_NEAR(value("ballistic range [m]"),
+              10 * std::cos(th) * (10 * std::sin(th) + std::sqrt(100 * std::pow(std::sin(th), 2) +
+                                                                 2 * 9.81 * 11)) / 9.81,
+              1e-9);
   EXPECT_NEAR(value("bucket max [Pa]"), 6000.0, 1e-6);  // in the window: t up to 6 s
   EXPECT_NEAR(value("bucket min [Pa]"), 2000.0, 1e-6);
   const std::string csv = test::read_text(dir / "post/summary.csv");

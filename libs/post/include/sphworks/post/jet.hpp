@@ -102,6 +102,21 @@ struct JetResult {
   std::size_t downstream = 0;      ///< fluid particles with s > 0
 };
 
+/// How the jet leaves the lip: its first centreline bin, the one that starts at the lip
+/// (0 <= s < bin). A sheet leaves a flip bucket below the lip's angle when the bucket does not
+/// turn all of it (docs/spillway.md), so the take-off angle is measured, not assumed.
+struct Takeoff {
+  double speed = 0;   ///< the bin's mean velocity's magnitude, m/s; NaN without that bin
+  double angle = 0;   ///< the mean velocity's elevation above the horizontal, degrees (up > 0)
+  double height = 0;  ///< the bin's centroid along up, m (particle frame)
+};
+Takeoff takeoff(const JetResult& r, const JetFrame& frame);
+
+/// The horizontal distance a point launched at `speed` (m/s) and `angle` (radians above the
+/// horizontal) travels before it is `drop` m lower, under gravity g: U cos θ (U sin θ +
+/// √(U² sin² θ + 2 g drop)) / g; NaN when it never comes that low (a drop below −U² sin² θ / 2g).
+double ballistic_range(double speed, double angle, double drop, double g);
+
 /// The terrain: its mesh (normals up) and the distance queries on it, built once.
 class Terrain {
  public:
@@ -136,7 +151,8 @@ struct JetReport {
 };
 
 /// The command: OUT/jet_<NAME>.csv (one row per snapshot: landing point, throw distance,
-/// footprint area, peak pressures), OUT/jet_<NAME>_centreline.csv (one row per bin and
+/// footprint area, peak pressures, take-off speed, angle and height, the ballistic range from
+/// that speed, the lip's launch angle and the drop from the take-off height to the landing), OUT/jet_<NAME>_centreline.csv (one row per bin and
 /// snapshot), and per snapshot OUT/jet_<NAME>_<NNNNNN>.vtp (the centreline as a polyline with
 /// thickness, width, velocity, count; the footprint as a polygon; the landing point as a
 /// vertex) with jet_<NAME>.pvd. CSV coordinates are absolute (local_origin added).

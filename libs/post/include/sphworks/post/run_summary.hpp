@@ -2,12 +2,13 @@
 // One row of a run's key results (sph-post summary, docs/post.md "summary"), for comparing
 // design variants (sph-run's sweep table): the quasi-steady window, the head over the crest,
 // the discharge and the discharge coefficient there, the jet's throw distance and landing
-// centroid, the extreme pressures of chosen probes. Everything is read from the files the
+// centroid, its take-off speed and angle and the ballistic range, the extreme pressures of chosen probes. Everything is read from the files the
 // solver and the other sph-post commands wrote; nothing is recomputed from snapshots.
 #include "sphworks/core/log.hpp"
 #include "sphworks/io/case_file.hpp"
 
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,6 +24,9 @@ struct SummaryOptions {
   double variation = 0.02;  ///< the head's (max - min) / mean allowed in the window
   double min_window = 1.0;  ///< s: a shorter steady stretch is no window
   double gravity = 9.81;    ///< m/s^2
+  /// The jet's launch angle above the horizontal (radians; the spillway's lip angle), for the
+  /// ballistic range; NaN without a jet.
+  double launch_angle = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The options from the case's [post.summary] table and fluid.gravity.
