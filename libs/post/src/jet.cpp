@@ -162,7 +162,10 @@ JetResult analyse_jet(const ParticleSet& ps, const JetFrame& f, const Terrain& t
     double height = terrain.height(x, n);
     if (const auto d = depth.find(column(x)); d != depth.end()) height -= d->second;
     if (height > f.band) {
-      if (!spent(i)) bins[static_cast<long>(std::floor(s / f.bin))].push_back(i);
+      // The jet moves away from the lip: splash thrown back from where it lands (in the
+      // spillway's flood, at up to 14 m/s under the jet, as far as the lip) is not the jet.
+      if (!spent(i) && ps.velocity[i].dot(f.axis) > 0)
+        bins[static_cast<long>(std::floor(s / f.bin))].push_back(i);
       continue;
     }
     const Vec3& u = ps.velocity[i];

@@ -166,6 +166,28 @@ TEST(JetTakeoff, FirstBinGivesTheLaunchAndTheBallisticRangeItsLanding) {
                 r.landing.throw_distance, 2 * dr)
         << theta_deg;
   }
+  // Splash thrown back under the jet as far as the lip (fast enough to carry the lip's energy
+  // head) is not the jet: the take-off is the clean cloud's.
+  {
+    auto c = ballistic_cloud(V, 0.5, z0, dr);
+    const post::Terrain terrain(flat(-1, 12, -2, 2));
+    const auto f = post::jet_frame(Vec3(0, 0, z0), Vec3(std::cos(0.5), 0, std::sin(0.5)),
+                                   Vec3(0, 0, -kG), 2 * dr, 3 * dr);
+    const auto clean = post::takeoff(post::analyse_jet(c.ps, f, terrain, 0, true), f);
+    const std::size_t n = c.ps.size();
+    c.ps.resize(n + 5);
+    for (std::size_t k = n; k < n + 5; ++k) {
+      c.ps.id[k] = k;
+      c.ps.kind[k] = Kind::Fluid;
+      c.ps.body[k] = -1;
+      c.ps.position[k] = Vec3(0.02 * static_cast<double>(k - n + 1), 0, z0 - 1);
+      c.ps.velocity[k] = Vec3(-10, 0, 1);
+    }
+    c.ps.set_owned(c.ps.size());
+    const auto splashed = post::takeoff(post::analyse_jet(c.ps, f, terrain, 0, true), f);
+    EXPECT_DOUBLE_EQ(splashed.speed, clean.speed);
+    EXPECT_DOUBLE_EQ(splashed.angle, clean.angle);
+  }
   // No bin at the lip (nothing airborne within 2 dr of it): no take-off.
   post::JetResult far;
   far.centreline.push_back({});

@@ -9,7 +9,7 @@
 // the fluid).
 //
 // Centreline. The AIRBORNE particles, more than `band` above the terrain (or with no terrain
-// below), are binned by s into bins of length `bin` (default 2 dr). Per bin with particles:
+// below) and moving downstream (u·a > 0: splash thrown back is not the jet), are binned by s into bins of length `bin` (default 2 dr). Per bin with particles:
 // the centroid, the mean velocity, and two sizes from the spread about the centroid normal to
 // the path (t = the mean velocity's direction): thickness along n = the unit vector normal to t
 // in the vertical plane of t, width along t x n, each sqrt(12) times the standard deviation
