@@ -68,6 +68,18 @@ Cloud ballistic_cloud(double V, double theta, double z0, double dr) {
   return c;
 }
 
+// The jet frame of a lip at (0, 0, z0) launching at theta, bins 2 dr, band 3 dr.
+post::JetFrame frame_at(double theta, double z0, double dr) {
+  return post::jet_frame(Vec3(0, 0, z0), Vec3(std::cos(theta), 0, std::sin(theta)),
+                         Vec3(0, 0, -kG), 2 * dr, 3 * dr);
+}
+
+// The analysis of a cloud over the flat terrain all these tests use.
+post::JetResult analyse_over_flat(const ParticleSet& ps, const post::JetFrame& f) {
+  const post::Terrain terrain(flat(-1, 12, -2, 2));
+  return post::analyse_jet(ps, f, terrain, 0, true);
+}
+
 }  // namespace
 
 TEST(JetLip, LaunchPointAndFrame) {
@@ -101,10 +113,7 @@ TEST(JetAcceptance, BallisticCloudLandsWhereTheParabolaMeetsTheTerrain) {
   for (const double theta_deg : {30.0, 0.0, -15.0}) {
     const double theta = theta_deg * std::numbers::pi / 180;
     const auto c = ballistic_cloud(V, theta, z0, dr);
-    const post::Terrain terrain(flat(-1, 12, -2, 2));
-    const auto f = post::jet_frame(Vec3(0, 0, z0), Vec3(std::cos(theta), 0, std::sin(theta)),
-                                   Vec3(0, 0, -kG), 2 * dr, 3 * dr);
-    const auto r = post::analyse_jet(c.ps, f, terrain, 0, true);
+    const auto r = analyse_over_flat(c.ps, frame_at(theta, z0, dr));
     const auto& L = r.landing;
     std::cerr << "theta " << theta_deg << " deg: ballistic landing x = " << c.x_land
               << " m; found " << L.point.transpose() << ", throw " << L.throw_distance
@@ -145,10 +154,8 @@ TEST(JetTakeoff, FirstBinGivesTheLaunchAndTheBallisticRangeItsLanding) {
   for (const double theta_deg : {30.0, 0.0, -15.0}) {
     const double theta = theta_deg * std::numbers::pi / 180;
     const auto c = ballistic_cloud(V, theta, z0, dr);
-    const post::Terrain terrain(flat(-1, 12, -2, 2));
-    const auto f = post::jet_frame(Vec3(0, 0, z0), Vec3(std::cos(theta), 0, std::sin(theta)),
-                                   Vec3(0, 0, -kG), 2 * dr, 3 * dr);
-    const auto r = post::analyse_jet(c.ps, f, terrain, 0, true);
+    const auto f = frame_at(theta, z0, dr);
+    const auto r = analyse_over_flat(c.ps, f);
     const auto t = post::takeoff(r, f);
     // The first bin's particles left within the 2 dr past the lip: gravity has bent their path
     // by under 1° and slowed or sped them by under 0.1 m/s at these speeds.
@@ -170,10 +177,8 @@ TEST(JetTakeoff, FirstBinGivesTheLaunchAndTheBallisticRangeItsLanding) {
   // head) is not the jet: the take-off is the clean cloud's.
   {
     auto c = ballistic_cloud(V, 0.5, z0, dr);
-    const post::Terrain terrain(flat(-1, 12, -2, 2));
-    const auto f = post::jet_frame(Vec3(0, 0, z0), Vec3(std::cos(0.5), 0, std::sin(0.5)),
-                                   Vec3(0, 0, -kG), 2 * dr, 3 * dr);
-    const auto clean = post::takeoff(post::analyse_jet(c.ps, f, terrain, 0, true), f);
+    const auto f = frame_at(0.5, z0, dr);
+    const auto clean = post::takeoff(analyse_over_flat(c.ps, f), f);
     const std::size_t n = c.ps.size();
     c.ps.resize(n + 5);
     for (std::size_t k = n; k < n + 5; ++k) {
@@ -184,7 +189,7 @@ TEST(JetTakeoff, FirstBinGivesTheLaunchAndTheBallisticRangeItsLanding) {
       c.ps.velocity[k] = Vec3(-10, 0, 1);
     }
     c.ps.set_owned(c.ps.size());
-    const auto splashed = post::takeoff(post::analyse_jet(c.ps, f, terrain, 0, true), f);
+    const auto splashed = post::takeoff(analyse_over_flat(c.ps, f), f);
     EXPECT_DOUBLE_EQ(splashed.speed, clean.speed);
     EXPECT_DOUBLE_EQ(splashed.angle, clean.angle);
   }
