@@ -11,8 +11,10 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 using namespace sphworks;
@@ -142,4 +144,59 @@ TEST(Conservation, AngularMomentumRotatingDroplet) {
   EXPECT_LT((momentum(st.particles) - p0).norm() / scale_of_momentum(st.particles), 1e-12);
   EXPECT_EQ(mass_of(st.particles), m0);
   EXPECT_EQ(st.counters.deleted_open, 0);
+}
+
+// solver.pressure_floor: a ball of water thrown apart (u = k r) goes into tension; the floor
+// holds every fluid pressure at or above it, it does act (a particle sits on it; without the
+// floor the tension goes far below it), and the pair forces stay antisymmetric: the momentum
+// stays to round-off. With less tension to hold it, the ball spreads further.
+TEST(Conservation, PressureFloorHoldsTheTensionAndKeepsTheMomentum) {
+  const int n = 12;
+  const double dr = 0.01, floor = -1000;  // B = rho0 c0^2 / 7 = 14.3 kPa here
+  const Vec3 c = Vec3::Constant(0.5 * n * dr);
+  struct Outcome {
+    double min_p = 0, spread = 0, drift = 0;
+    int at_floor = 0;
+  };
+  const auto run = [&](bool with_floor) {
+    Settings s = small_wcsph_settings(dr, Vec3::Constant(-0.2), Vec3::Constant(0.32));
+    if (with_floor) s.physics.pressure_floor = floor;
+    SimState st = block(n, dr, 1000);
+    ParticleSet& ps = st.particles;
+    std::vector<std::size_t> keep;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if ((ps.position[i] - c).norm() < 0.5 * n * dr) keep.push_back(i);
+    ps.permute(keep);
+    for (std::size_t i = 0; i < ps.size(); ++i) ps.velocity[i] = 8.0 * (ps.position[i] - c);
+    std::ostringstream sink;
+    Log log(sink);
+    Wcsph scheme(s, st);
+    scheme.initialise(st, log);
+    const Vec3 p0 = momentum(ps);
+    Outcome o;
+    o.min_p = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 150; ++k) {
+      scheme.prepare(st);
+      scheme.advance(st);
+      for (std::size_t i = 0; i < st.particles.size(); ++i) {
+        o.min_p = std::min(o.min_p, st.particles.pressure[i]);
+        o.at_floor += st.particles.pressure[i] == floor;
+      }
+    }
+    for (std::size_t i = 0; i < st.particles.size(); ++i)
+      o.spread += (st.particles.position[i] - c).squaredNorm() / st.particles.size();
+    o.spread = std::sqrt(o.spread);
+    o.drift = (momentum(st.particles) - p0).norm() / scale_of_momentum(st.particles);
+    std::cout << (with_floor ? "floor " : "no floor ") << ": lowest pressure " << o.min_p
+              << " Pa, " << o.at_floor << " particle-steps on the floor, rms radius " << o.spread
+              << " m, momentum drift " << o.drift << ", t = " << st.time << " s\n";
+    return o;
+  };
+  const Outcome free = run(false), held = run(true);
+  EXPECT_LT(free.min_p, 3 * floor);  // the test's ball does go into deep tension
+  EXPECT_GE(held.min_p, floor);
+  EXPECT_GT(held.at_floor, 0);
+  EXPECT_GT(held.spread, free.spread);
+  EXPECT_LT(held.drift, 1e-12);
+  EXPECT_LT(free.drift, 1e-12);
 }

@@ -269,6 +269,13 @@ void solver_section(ParameterTable& t) {
           "each wall particle's curvature fitted to its layer's normals; off: the fluid's "
           "normal acceleration is taken to be the wall's (docs/wcsph.md \"Curved walls\").")
             .defaults_to("false"));
+  t.add(P("solver.pressure_floor", T::Real, "Pa",
+          "WCSPH: the fluid's pressure is held at or above this (gauge; e.g. -1e5, water's "
+          "vapour limit below the atmosphere). Where a jet lands, the artificial sound speed's "
+          "rebound leaves particles 20-26 % below rho0 with the Tait law's tension of -B "
+          "(-2.8 MPa at c0 = 150 m/s), which throws them off at 30-50 m/s; absent: no floor "
+          "(docs/wcsph.md \"Pressure floor\").")
+            .at_most(0));
   t.add(P("solver.time_scheme", T::String, "",
           "Time update: `symplectic` (design §5: u from the forces at t_n, density from the new "
           "velocity, a second pass over the pairs) or `verlet` (Verlet 1967 as in DualSPHysics: "

@@ -184,6 +184,13 @@ Settings resolve_settings(const io::CaseConfig& cfg, const Vec3& domain_min,
   adami_only(ph.free_slip, "solver.wall_slip", "free slip");
   ph.wall_centripetal = cfg.boolean("solver.wall_centripetal");
   adami_only(ph.wall_centripetal, "solver.wall_centripetal", "the centripetal term");
+  if (!cfg.where("solver.pressure_floor").empty()) {
+    if (s.scheme != SchemeName::Wcsph)
+      throw InputError(input_message(cfg.where("solver.pressure_floor"), "solver.pressure_floor",
+                                     "is a WCSPH option; here solver.scheme is " + scheme,
+                                     "remove it (ISPH has solver.ppe_negative_pressure)"));
+    ph.pressure_floor = cfg.real("solver.pressure_floor");
+  }
   ph.gravity = cfg.vec3("fluid.gravity");
   if (!cfg.where("fluid.hydrostatic_level").empty()) {
     ph.has_hydrostatic_level = true;
@@ -363,6 +370,9 @@ std::string describe(const Settings& s) {
             ? std::string("adami") + (p.free_slip ? ", free slip" : "") +
                   (p.wall_centripetal ? ", centripetal" : "")
             : std::string("dynamic"))
+    << (std::isfinite(p.pressure_floor)
+            ? ", pressure floor " + std::to_string(p.pressure_floor) + " Pa"
+            : std::string())
     << "; "
     << (s.time.scheme == TimeScheme::Verlet
             ? "verlet (Euler every " + std::to_string(s.time.verlet_euler_every) + ")"

@@ -244,11 +244,12 @@ void Wcsph::prepare(SimState& st) {
 void Wcsph::equation_of_state(SimState& st) {
   ParticleSet& ps = st.particles;
   const sph::Tait eos{settings_.physics.rho0, st.c0, settings_.physics.gamma};
+  const double floor = settings_.physics.pressure_floor;  // -inf: none
   const auto n = static_cast<std::ptrdiff_t>(ps.size());
 #pragma omp parallel for schedule(static) num_threads(spatial::detail::thread_count(settings_.threads))
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const double p = eos.pressure(ps.density[i]);
-    ps.pressure[i] = ps.kind[i] == Kind::Fluid ? p : std::max(p, 0.0);
+    ps.pressure[i] = ps.kind[i] == Kind::Fluid ? std::max(p, floor) : std::max(p, 0.0);
   }
 }
 

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using namespace sphworks;
 using namespace sphworks::solver;
 
@@ -193,5 +195,17 @@ TEST(SolverSettings, IsphOptionsAndTheirRefusals) {
       const std::string key = bad.size() == 1 ? "solver.turbulence" : "solver.ppe_surface";
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
+  }
+}
+
+TEST(SolverSettings, PressureFloorIsAWcsphOptionAtOrBelowZero) {
+  EXPECT_FALSE(std::isfinite(from({}).physics.pressure_floor));  // absent: none
+  EXPECT_EQ(from({"solver.pressure_floor=-1e5"}).physics.pressure_floor, -1e5);
+  EXPECT_THROW(from({"solver.pressure_floor=1000"}), InputError);
+  try {
+    from({"solver.pressure_floor=-1e5", "solver.scheme=\"isph\""});
+    ADD_FAILURE() << "the pressure floor accepted with ISPH";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("solver.pressure_floor"), std::string::npos) << e.what();
   }
 }

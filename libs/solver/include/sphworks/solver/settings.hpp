@@ -7,6 +7,7 @@
 #include "sphworks/sph/kernels.hpp"
 
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,8 @@ struct PhysicsSettings {
   Boundary boundary = Boundary::Dynamic;
   bool free_slip = false;  ///< Adami walls: no shear from the walls (solver.wall_slip)
   bool wall_centripetal = false;  ///< Adami walls: curved walls' kappa |u_t|^2 in p_w
+  /// WCSPH: the fluid's pressure is max(Tait, this), Pa gauge (solver.pressure_floor); -inf: none.
+  double pressure_floor = -std::numeric_limits<double>::infinity();
   Vec3 gravity{0, 0, -9.81};
   bool has_hydrostatic_level = false;
   double hydrostatic_level = 0;  ///< m, along -gravity
