@@ -43,6 +43,17 @@ SimState block(int n, double dr, double rho0) {
   return st;
 }
 
+// The ball inscribed in block(n, dr, rho0), centred at (n dr / 2) (1, 1, 1).
+SimState ball(int n, double dr, double rho0) {
+  SimState st = block(n, dr, rho0);
+  const Vec3 c = Vec3::Constant(0.5 * n * dr);
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < st.particles.size(); ++i)
+    if ((st.particles.position[i] - c).norm() < 0.5 * n * dr) keep.push_back(i);
+  st.particles.permute(keep);
+  return st;
+}
+
 Vec3 momentum(const ParticleSet& ps) {
   Vec3 p = Vec3::Zero();
   for (std::size_t i = 0; i < ps.size(); ++i) p += ps.mass[i] * ps.velocity[i];
@@ -115,13 +126,9 @@ TEST(Conservation, AngularMomentumRotatingDroplet) {
   Settings s = small_wcsph_settings(dr, Vec3::Constant(-0.1), Vec3::Constant(0.22));
   s.physics.artificial_viscosity = 0.1;
   s.physics.diffusion = Diffusion::Molteni;
-  SimState st = block(n, dr, 1000);
-  // Keep a ball of the block; rigid rotation about z through its centre.
+  // A ball of the block in rigid rotation about z through its centre.
+  SimState st = ball(n, dr, 1000);
   ParticleSet& ps = st.particles;
-  std::vector<std::size_t> keep;
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    if ((ps.position[i] - c).norm() < 0.5 * n * dr) keep.push_back(i);
-  ps.permute(keep);
   const double omega = 5;  // rad/s: rim speed 0.3 m/s, c0/30
   for (std::size_t i = 0; i < ps.size(); ++i)
     ps.velocity[i] = omega * Vec3(0, 0, 1).cross(ps.position[i] - c);
@@ -161,12 +168,8 @@ TEST(Conservation, PressureFloorHoldsTheTensionAndKeepsTheMomentum) {
   const auto run = [&](bool with_floor) {
     Settings s = small_wcsph_settings(dr, Vec3::Constant(-0.2), Vec3::Constant(0.32));
     if (with_floor) s.physics.pressure_floor = floor;
-    SimState st = block(n, dr, 1000);
+    SimState st = ball(n, dr, 1000);
     ParticleSet& ps = st.particles;
-    std::vector<std::size_t> keep;
-    for (std::size_t i = 0; i < ps.size(); ++i)
-      if ((ps.position[i] - c).norm() < 0.5 * n * dr) keep.push_back(i);
-    ps.permute(keep);
     for (std::size_t i = 0; i < ps.size(); ++i) ps.velocity[i] = 8.0 * (ps.position[i] - c);
     std::ostringstream sink;
     Log log(sink);
