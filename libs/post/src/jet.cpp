@@ -247,11 +247,15 @@ Takeoff takeoff(const JetResult& r, const JetFrame& f) {
   Takeoff t{kNaN, kNaN, kNaN};
   if (r.centreline.empty() || !(r.centreline.front().s < f.bin)) return t;  // no bin at the lip
   const JetBin& b = r.centreline.front();
-  const double up = b.velocity.dot(f.up);
   t.speed = b.velocity.norm();
-  t.angle = std::atan2(up, (b.velocity - up * f.up).norm()) * 180 / std::numbers::pi;
+  t.angle = elevation(b.velocity, f.up) * 180 / std::numbers::pi;
   t.height = b.centroid.dot(f.up);
   return t;
+}
+
+double elevation(const Vec3& v, const Vec3& up) {
+  const double vertical = v.dot(up);
+  return std::atan2(vertical, (v - vertical * up).norm());
 }
 
 double ballistic_range(double U, double angle, double drop, double g) {
@@ -332,8 +336,7 @@ JetReport jet(const fs::path& run_dir, const JetOptions& opt, Log& log) {
       "downstream particles,take-off speed [m/s],take-off angle [deg],take-off z [m],"
       "ballistic range [m]\n";
   // The lip's own launch angle (the spillway's lip angle), for the ballistic range.
-  const double up_part = opt.lip.direction.normalized().dot(frame.up);
-  const double launch = std::atan2(up_part, std::sqrt(std::max(0.0, 1 - up_part * up_part)));
+  const double launch = elevation(opt.lip.direction, frame.up);
   std::string line =
       "step,time [s],s [m],x [m],y [m],z [m],thickness [m],width [m],u [m/s],v [m/s],w [m/s],"
       "particles\n";

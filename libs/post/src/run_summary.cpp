@@ -73,10 +73,8 @@ SummaryOptions summary_options(const io::CaseConfig& c) {
   if (c.has("post.summary.jet")) {
     o.jet = c.string("post.summary.jet");
     const Vec3 g = c.vec3("fluid.gravity");
-    if (g.norm() > 0) {
-      const double up = -lip_from_case(c, o.jet).direction.normalized().dot(g.normalized());
-      o.launch_angle = std::atan2(up, std::sqrt(std::max(0.0, 1 - up * up)));
-    }
+    if (g.norm() > 0)
+      o.launch_angle = elevation(lip_from_case(c, o.jet).direction, -g.normalized());
   }
   o.pressure_probes = c.strings("post.summary.pressure_probes");
   o.variation = c.real("post.summary.head_variation");

@@ -9,7 +9,8 @@
 // the fluid).
 //
 // Centreline. The AIRBORNE particles, more than `band` above the terrain (or with no terrain
-// below) and moving downstream (u·a > 0: splash thrown back is not the jet), are binned by s into bins of length `bin` (default 2 dr). Per bin with particles:
+// below) and moving downstream (u·a > 0: splash thrown back is not the jet), are binned by s
+// into bins of length `bin` (default 2 dr). Per bin with particles:
 // the centroid, the mean velocity, and two sizes from the spread about the centroid normal to
 // the path (t = the mean velocity's direction): thickness along n = the unit vector normal to t
 // in the vertical plane of t, width along t x n, each sqrt(12) times the standard deviation
@@ -112,6 +113,10 @@ struct Takeoff {
 };
 Takeoff takeoff(const JetResult& r, const JetFrame& frame);
 
+/// The elevation of v above the horizontal, radians (up: the unit vertical); the take-off's
+/// angle and a lip direction's launch angle.
+double elevation(const Vec3& v, const Vec3& up);
+
 /// The horizontal distance a point launched at `speed` (m/s) and `angle` (radians above the
 /// horizontal) travels before it is `drop` m lower, under gravity g: U cos θ (U sin θ +
 /// √(U² sin² θ + 2 g drop)) / g; NaN when it never comes that low (a drop below −U² sin² θ / 2g).
@@ -152,10 +157,10 @@ struct JetReport {
 
 /// The command: OUT/jet_<NAME>.csv (one row per snapshot: landing point, throw distance,
 /// footprint area, peak pressures, take-off speed, angle and height, the ballistic range from
-/// that speed, the lip's launch angle and the drop from the take-off height to the landing), OUT/jet_<NAME>_centreline.csv (one row per bin and
-/// snapshot), and per snapshot OUT/jet_<NAME>_<NNNNNN>.vtp (the centreline as a polyline with
-/// thickness, width, velocity, count; the footprint as a polygon; the landing point as a
-/// vertex) with jet_<NAME>.pvd. CSV coordinates are absolute (local_origin added).
+/// that speed, the lip's launch angle and the drop from the take-off height to the landing),
+/// OUT/jet_<NAME>_centreline.csv (one row per bin and snapshot), and per snapshot
+/// OUT/jet_<NAME>_<NNNNNN>.vtp (the centreline as a polyline with thickness, width, velocity,
+/// count; the footprint as a polygon; the landing point as a vertex) with jet_<NAME>.pvd. CSV coordinates are absolute (local_origin added).
 JetReport jet(const std::filesystem::path& run_dir, const JetOptions& options, Log& log);
 
 // ---- VTK (jet_vtk.cpp) -------------------------------------------------------------------------

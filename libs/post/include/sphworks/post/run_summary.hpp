@@ -2,8 +2,9 @@
 // One row of a run's key results (sph-post summary, docs/post.md "summary"), for comparing
 // design variants (sph-run's sweep table): the quasi-steady window, the head over the crest,
 // the discharge and the discharge coefficient there, the jet's throw distance and landing
-// centroid, its take-off speed and angle and the ballistic range, the extreme pressures of chosen probes. Everything is read from the files the
-// solver and the other sph-post commands wrote; nothing is recomputed from snapshots.
+// centroid, its take-off speed and angle and the ballistic range, the extreme pressures of
+// chosen probes. Everything is read from the files the solver and the other sph-post commands
+// wrote; nothing is recomputed from snapshots.
 #include "sphworks/core/log.hpp"
 #include "sphworks/io/case_file.hpp"
 
